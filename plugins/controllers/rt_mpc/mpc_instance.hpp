@@ -100,6 +100,13 @@ MpcInstance read_instance_file(const std::string& path);
 struct InstanceOptions {
   Weights w;
   int polygon_sides = 16;
+  /// Which device kinds the MPC controls (parameter `controlled`). A kind that is not
+  /// controlled is an uncontrollable injection like a load: its forecast (a forecaster with
+  /// `device` = its name, e.g. `ev_sessions`), else persistence of its measured power; the
+  /// controller sends it no setpoints, so it follows its default behaviour (EVs charge as they
+  /// request, batteries idle). The seed paper's four-day experiment controls the BESS only.
+  bool control_bess = true;
+  bool control_evcs = true;
 };
 
 /// Notes from the translation, for the controller's events.

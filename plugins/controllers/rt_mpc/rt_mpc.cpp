@@ -15,6 +15,9 @@ ControllerConfig config_from(const evgrid::ParamSet& ps) {
   c.backend = ps.string("backend");
   c.record_dir = ps.string("record_dir");
   c.instance.polygon_sides = static_cast<int>(ps.integer("polygon_sides"));
+  const std::string controlled = ps.string("controlled");
+  c.instance.control_bess = controlled != "evcs";
+  c.instance.control_evcs = controlled != "bess";
   auto& w = c.instance.w;
   w.disp = ps.number("w_disp");
   w.ev_soc = ps.number("w_ev_soc");
@@ -35,6 +38,9 @@ class RtMpc final : public evgrid::Controller {
     return {
         p::string("backend", "ipopt", "ipopt|clp",
                   "LP solver: ipopt (interior point, the paper's) or clp (dual simplex, warm-started)."),
+        p::string("controlled", "bess+evcs", "bess+evcs|bess|evcs",
+                  "Device kinds the MPC sets: bess+evcs (the paper's days 1 and 2), bess (its four-day run: EVs "
+                  "charge as they request, forecast by persistence or a forecaster of the station) or evcs."),
         p::number("w_disp", "1/kWh", 100.0, 0.0, 1e9,
                   "Weight of |dispatch energy error of the period| (incurred + anticipated), f_disp."),
         p::number("w_ev_soc", "1", 1.0, 0.0, 1e9,

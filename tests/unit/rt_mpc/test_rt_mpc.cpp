@@ -324,6 +324,45 @@ TEST_P(RtMpcBoth, EvWithoutBatteryChargesOnlyWhatThePlanLeaves) {
   EXPECT_NEAR(mpc.last().solution.residual_error_kwh, 0.0, 1e-7);
 }
 
+TEST_P(RtMpcBoth, BessOnlyLeavesTheStationToItsDefaultAndForecastsItByPersistence) {
+  Scene s;
+  s.add_load("office", 20.0);
+  const int b = s.add_bess("bess", 300, 150, 0.5);
+  // one EV charging at 30 kW (its own request), one empty plug
+  const int ev = s.add_evcs("evcs", {{true, 0.2, 40, 0.8, 3600, 43, 30}, {false}});
+  s.copper_plate();
+  s.p_disp = 35.0;
+  ControllerConfig c;
+  c.backend = GetParam();
+  c.instance.control_evcs = false;
+  MpcController mpc(c);
+  ControllerOutput out = s.output();
+  mpc.compute(s.input(), out);
+  EXPECT_FALSE(out.solver_failed);
+  const MpcInstance& inst = mpc.last().instance;
+  EXPECT_TRUE(inst.evs.empty());
+  ASSERT_EQ(inst.bess.size(), 1u);
+  for (int j = 0; j < inst.horizon; ++j)
+    EXPECT_EQ(inst.fixed_p[static_cast<std::size_t>(ev * inst.horizon + j)], 30.0);  // persistence
+  for (const Setpoint& sp : out.setpoints[ev]) {
+    EXPECT_TRUE(std::isnan(sp.p_kw));  // no setpoint: the station follows its default
+    EXPECT_TRUE(std::isnan(sp.q_kvar));
+  }
+  // the battery alone tracks: 20 + 30 + p_bess = 35
+  EXPECT_NEAR(out.setpoints[b][0].p_kw, -15.0, 1e-4);
+  EXPECT_NEAR(mpc.last().solution.residual_error_kwh, 0.0, 1e-7);
+
+  // and the other way round: the EVs only, the battery an uncontrolled (idle) injection
+  c.instance.control_evcs = true;
+  c.instance.control_bess = false;
+  MpcController evs_only(c);
+  out = s.output();
+  evs_only.compute(s.input(), out);
+  EXPECT_TRUE(evs_only.last().instance.bess.empty());
+  EXPECT_TRUE(std::isnan(out.setpoints[b][0].p_kw));
+  EXPECT_NEAR(out.setpoints[ev][0].p_kw, 15.0, 1e-4);  // the plan leaves 15 kW to the EV
+}
+
 TEST_P(RtMpcBoth, BatterySocWindowHoldsOverTheHorizon) {
   Scene s;
   s.add_load("pv", -200.0);
