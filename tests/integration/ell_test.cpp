@@ -89,6 +89,45 @@ TEST_P(EllScenario, RunsOnTheAcLoadFlowWithinTheDeviceLimitsAndBalancesEnergy) {
   fs::remove_all(out);
 }
 
+// Issue 6's "done when" on the two ELL days with rt_mpc (the scenarios' Clp backend): RMSE, AEE and
+// MAE each at least tenfold below no control on the same traces, no voltage or current violation
+// in the AC ground truth, no solver failure, most EV sessions at their targets.
+class EllDay : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EllDay, RtMpcTracksTenfoldBetterThanNoControlWithinTheGridLimits) {
+  const fs::path out = fs::temp_directory_path() / ("evgrid-test-dw-" + GetParam() + "-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  evgrid::Scenario sc = evgrid::load_scenario(fs::path(EVGRID_SOURCE_DIR) / "scenarios" / (GetParam() + ".toml"), o);
+  evgrid::Simulation sim(sc);
+  sim.run();
+  std::ifstream mf(out / "metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(mf);
+  ASSERT_EQ(m["status"], "finished");
+  ASSERT_EQ(m["controller_plugin"], "rt_mpc");
+  const auto& c = m["controller"];
+  const auto& n = m["no_control"];
+  for (const char* k : {"rmse_kw", "aee_kwh", "mae_kw"}) {
+    const double with = c["tracking"][k].get<double>(), without = n["tracking"][k].get<double>();
+    EXPECT_LE(10.0 * with, without) << k << ": rt_mpc " << with << ", no control " << without;
+  }
+  EXPECT_EQ(c["grid"]["voltage_violations"].get<int>(), 0);
+  EXPECT_EQ(c["grid"]["current_violations"].get<int>(), 0);
+  EXPECT_EQ(c["solver"]["failures"].get<int>(), 0);
+  EXPECT_EQ(c["solver"]["solves"].get<int>(), m["control_steps"].get<int>());
+  const int sessions = c["ev"]["sessions"].get<int>(), met = c["ev"]["target_met"].get<int>();
+  EXPECT_GT(sessions, 0);
+  EXPECT_GT(2 * met, sessions) << met << " of " << sessions << " EV sessions met their targets";
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Days, EllDay, ::testing::Values("ell-day1", "ell-day2"), [](const auto& info) {
+  std::string s = info.param;
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s;
+});
+
 INSTANTIATE_TEST_SUITE_P(Scenarios, EllScenario, ::testing::Values("ell-day1", "ell-day2", "ell-multiday"),
                          [](const auto& info) {
                            std::string s = info.param;

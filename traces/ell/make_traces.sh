@@ -34,9 +34,9 @@ for c in "${cases[@]}"; do
   "$EVGRID" synth weather --start "$start" --days "$days" --day-types "${dt[@]}" --seed "$((seed + 100))" -o "$name/weather_forecast.csv"
   "$EVGRID" synth load --start "$start" --days "$days" --peak-kw 20 --noise-fraction 0 -o "$name/office_a_forecast.csv"
   "$EVGRID" synth load --start "$start" --days "$days" --peak-kw 5 --noise-fraction 0 -o "$name/office_b_forecast.csv"
-  # The plan: forecast prosumption per 5-minute period, the mean of 20 forecast runs whose EV
+  # The plan: forecast prosumption per 5-minute period, the mean of 100 forecast runs whose EV
   # sessions are resampled with different seeds, plus the robust BESS offset (docs/planning.md):
   # the batteries' SoC stays in its window for the widest quantile envelope of the members that
   # fits (--quantile auto) and returns to its start at the end of each day.
-  "$EVGRID" plan "$name/forecast.toml" --members 20 --offset robust --quantile auto -o "$name/dispatch_plan.csv"
+  "$EVGRID" plan "$name/forecast.toml" --members 100 --offset robust --quantile auto -o "$name/dispatch_plan.csv"
 done
