@@ -43,7 +43,7 @@ TEST(PluginHost, FindsTheBuiltPluginsWithoutEnvironment) {
 
 TEST(PluginHost, RefusesAnotherApiVersion) {
   std::string msg = load_error("bad_api_version");
-  EXPECT_NE(msg.find("plugin built for plugin API version 999; this evgrid expects version 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("plugin built for plugin API version 999; this evgrid expects version 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("evgrid_bad_api_version.so"), std::string::npos) << msg;
 }
 

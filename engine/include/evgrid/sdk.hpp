@@ -119,10 +119,15 @@ struct PlannerInput {
   int periods = 288;             ///< number of dispatch periods in the day
   double period_s = 300.0;
   std::span<const DeviceDescription> devices;
+  /// The devices' measured states at the day's first control step (scenario order, as the
+  /// controller's ControllerInput::status): e.g. the batteries' SoC a day-ahead stage plans from.
+  std::span<const std::vector<PointStatus>> status;
 };
 
 /// Produces the dispatch plan p_disp_y (kW at the GCP, load convention), one value per dispatch
-/// period of a day. Called at the start of each simulated day.
+/// period of a day. Called at the start of each simulated day, after the measurements of that
+/// step (PlannerInput::status). The no-control counterfactual of a run does not call it: it
+/// tracks the plans the controlled run received.
 class Planner {
  public:
   virtual ~Planner() = default;

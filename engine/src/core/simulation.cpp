@@ -82,6 +82,9 @@ struct Simulation::Impl {
   std::int64_t k = 0;
   std::vector<double> plan;                  // current day's plan, kW
   int plan_day = -1;
+  std::vector<std::vector<double>> day_plans;  // every day's plan so far
+  /// Set for the no-control counterfactual: the controlled run's plans, used instead of the planner.
+  const std::vector<std::vector<double>>* replay_plans = nullptr;
   std::vector<double> gcp_period;            // measured GCP P of elapsed control steps in period
   Measurements meas;
   GridState estimate;
@@ -209,6 +212,7 @@ void Simulation::Impl::begin(bool write_outputs) {
   outputs = write_outputs;
   k = 0;
   plan_day = -1;
+  day_plans.clear();
   const std::size_t n = devices.size();
   voltages.assign(n, PortVoltage{});
   last_power.assign(n, PhasePower{});
@@ -325,31 +329,7 @@ void Simulation::Impl::control_step() {
   const int step_in_period = static_cast<int>(k % per_period);
   const int period_in_day = static_cast<int>((k % steps_per_day) / per_period);
 
-  // 1. dispatch plan
-  if (day != plan_day) {
-    plan.assign(static_cast<std::size_t>(periods), 0.0);
-    PlannerInput pin;
-    pin.day_start_s = sc.start_s + day * 86400.0;
-    pin.day_index = day;
-    pin.periods = periods;
-    pin.period_s = sc.dispatch_period_s;
-    pin.devices = descs;
-    planner->plan(pin, plan);
-    for (std::size_t i = 0; i < plan.size(); ++i) {
-      if (!std::isfinite(plan[i])) {
-        throw RunError("planner '" + sc.planner.library->name() + "' returned a non-finite value for period " +
-                       std::to_string(i) + " of day " + std::to_string(day));
-      }
-    }
-    plan_day = day;
-    new_plan = true;
-  } else {
-    new_plan = false;
-  }
-  if (step_in_period == 0) gcp_period.clear();
-  const double p_disp = plan[static_cast<std::size_t>(period_in_day)];
-
-  // 2. measurements
+  // 1. measurements
   meas.t_s = t;
   meas.grid.device_voltages = voltages;
   for (std::size_t i = 0; i < devices.size(); ++i) {
@@ -360,6 +340,41 @@ void Simulation::Impl::control_step() {
       soc_hi[i] = std::isnan(soc_hi[i]) ? s.soc : std::max(soc_hi[i], s.soc);
     }
   }
+
+  // 2. dispatch plan, at the day's first step (after the measurements: a planner may plan from
+  // the devices' states). The no-control counterfactual replays the controlled run's plans.
+  if (day != plan_day) {
+    plan.assign(static_cast<std::size_t>(periods), 0.0);
+    if (replay_plans != nullptr) {
+      if (static_cast<std::size_t>(day) >= replay_plans->size() ||
+          (*replay_plans)[static_cast<std::size_t>(day)].size() != plan.size())
+        throw RunError("no-control counterfactual: no plan of the controlled run for day " + std::to_string(day));
+      plan = (*replay_plans)[static_cast<std::size_t>(day)];
+    } else {
+      PlannerInput pin;
+      pin.day_start_s = sc.start_s + day * 86400.0;
+      pin.day_index = day;
+      pin.periods = periods;
+      pin.period_s = sc.dispatch_period_s;
+      pin.devices = descs;
+      pin.status = meas.devices;
+      planner->plan(pin, plan);
+      for (std::size_t i = 0; i < plan.size(); ++i) {
+        if (!std::isfinite(plan[i])) {
+          throw RunError("planner '" + sc.planner.library->name() + "' returned a non-finite value for period " +
+                         std::to_string(i) + " of day " + std::to_string(day));
+        }
+      }
+    }
+    if (day_plans.size() <= static_cast<std::size_t>(day)) day_plans.resize(static_cast<std::size_t>(day) + 1);
+    day_plans[static_cast<std::size_t>(day)] = plan;
+    plan_day = day;
+    new_plan = true;
+  } else {
+    new_plan = false;
+  }
+  if (step_in_period == 0) gcp_period.clear();
+  const double p_disp = plan[static_cast<std::size_t>(period_in_day)];
 
   // 3. estimation
   estimator->estimate(meas, estimate);
@@ -711,6 +726,7 @@ RunSummary Simulation::run(const RunOptions& options) {
         s.controller.library = host.find(PluginKind::Controller, "uncontrolled");
         s.controller.params = ParamSet("no_control (plugin uncontrolled)");
         nc = std::make_unique<Simulation>(s);
+        nc->impl_->replay_plans = &m.day_plans;  // the same plans, whatever the planner
         nc->impl_->begin(false);
         nc->impl_->loop({});
         nc_section = nc->impl_->section();
