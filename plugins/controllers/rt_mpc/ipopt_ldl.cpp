@@ -11,6 +11,7 @@
 #include "ipopt_ldl.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <mutex>
@@ -34,8 +35,7 @@ namespace evgrid::rt_mpc {
 
 namespace {
 
-constexpr int kMagic = 0x4c444c31;  // "LDL1"
-constexpr int kHeader = 4;
+constexpr int kMagic = 0x4c444c32;  // "LDL2"
 
 // The permuted upper triangle of the symmetric matrix given by the triplets (either triangle,
 // duplicates allowed, summed by the factorization), in CSC: column k holds the entries (i, k),
@@ -168,6 +168,35 @@ long long symbolic(int n, int nz, const int* irn, const int* icn, const int* per
   return nnz_l;
 }
 
+// A fresh stamp for every symbolic analysis (MA27AD, or a reorder in MA27BD), kept in IKEEP[2n]:
+// the symbolic data cached in IW by MA27BD are reused only if IW carries the same stamp (IW may
+// be a new, uninitialized array, or one that held another problem's factors).
+int new_stamp() {
+  static std::atomic<unsigned> counter{0x5eed0000u};
+  return static_cast<int>(counter.fetch_add(1, std::memory_order_relaxed) & 0x7fffffffu) | 1;
+}
+
+// Work arrays of one factorization, kept per thread so that a factorization allocates nothing.
+struct Scratch {
+  std::vector<double> y, ax, diag;
+  std::vector<int> pattern, flag, lnz, pinv;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+// Layout of IW after MA27BD (offsets in ints):
+//   [0] kMagic if the factors are valid, [1] n, [2] nnz(L), [3] stamp of the cached symbolic
+//   data, [4] nz, [5] offset of Lp, [6] offset of Li, [7] 0,
+//   then the symbolic data of the order, computed once per stamp: perm (n), parent (n), Lp (n+1),
+//   Up (n+1), Ui (nz), Usrc (nz) — the elimination tree, L's column pointers and the permuted
+//   upper triangle of K with the triplet of each entry — and last the numeric pattern Li (nnz(L)).
+constexpr int kHeaderInts = 8;
+long long iw_needed(int n, int nz, long long nnz_l) {
+  return kHeaderInts + 4LL * n + 2 + 2LL * nz + nnz_l;
+}
+
 }  // namespace
 
 namespace ldl_detail {
@@ -193,75 +222,117 @@ extern "C" void ldl_ma27ad(int* n_, int* nz_, const int* irn, const int* icn, in
   std::fill(ikeep + 2 * n, ikeep + 3 * n, 0);
   classify(n, nz, irn, icn, cls);
   order(n, nz, irn, icn, cls, perm);
+  ikeep[2 * n] = new_stamp();
   std::vector<int> parent, counts;
   const long long nnz_l = symbolic(n, nz, irn, icn, perm, parent, counts);
   for (int k = 0; k < n; ++k) *ops += static_cast<double>(counts[k]) * counts[k];
-  info[4] = static_cast<int>(nnz_l + n);                      // reals: Lx, D
-  info[5] = static_cast<int>(kHeader + n + (n + 1) + nnz_l);  // ints: header, perm, Lp, Li
+  info[4] = static_cast<int>(nnz_l + n);              // reals: Lx, D
+  info[5] = static_cast<int>(iw_needed(n, nz, nnz_l));  // ints: header, symbolic data, Li
 }
 
 extern "C" void ldl_ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* la, int* iw,
                            int* liw, int* ikeep, int*, int* maxfrt, int*, int*, double*, int* info) {
   const int n = *n_, nz = *nz_;
   std::fill(info, info + 20, 0);
+  *maxfrt = std::max(1, n);  // MA27CD's work array W: n doubles
   int* perm = ikeep;
   int* cls = ikeep + n;
+  Scratch& sc = scratch();
   // A primal node with a zero diagonal is a free variable (delta_w = 0): it moves to class 2 for
   // good (a later delta_w > 0 does not move it back) and the order is recomputed.
-  bool moved = false;
   {
-    std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
+    std::vector<double>& diag = sc.diag;
+    diag.assign(static_cast<std::size_t>(n), 0.0);
     for (int t = 0; t < nz; ++t)
       if (irn[t] == icn[t]) diag[irn[t] - 1] += a[t];
     bool any_dual = false;
     for (int i = 0; i < n && !any_dual; ++i) any_dual = cls[i] == 1;
+    bool moved = false;
     for (int i = 0; i < n && any_dual; ++i)
       if (cls[i] == 0 && diag[i] == 0.0) {
         cls[i] = 2;
         moved = true;
       }
+    if (moved) {
+      order(n, nz, irn, icn, cls, perm);
+      ikeep[2 * n] = new_stamp();
+    }
   }
-  if (moved) order(n, nz, irn, icn, cls, perm);
-  std::vector<int> parent, counts;
-  const long long nnz_l = symbolic(n, nz, irn, icn, perm, parent, counts);
-  const long long need_a = nnz_l + n, need_iw = kHeader + n + (n + 1) + nnz_l;
-  if (need_iw > *liw) {
-    info[0] = -3;
-    info[1] = static_cast<int>(need_iw);
-    return;
+  const int stamp = ikeep[2 * n];
+  const int off_perm = kHeaderInts, off_parent = off_perm + n, off_lp = off_parent + n, off_up = off_lp + n + 1,
+            off_ui = off_up + n + 1, off_usrc = off_ui + nz, off_li = off_usrc + nz;
+  const bool cached = *liw >= off_li && iw[1] == n && iw[3] == stamp && iw[4] == nz && iw[5] == off_lp &&
+                      iw[6] == off_li && std::equal(perm, perm + n, iw + off_perm);
+  long long nnz_l = 0;
+  if (cached) {
+    nnz_l = iw[off_lp + n];
+  } else {
+    std::vector<int> parent, counts;
+    nnz_l = symbolic(n, nz, irn, icn, perm, parent, counts);
+    const long long need_iw = iw_needed(n, nz, nnz_l);
+    if (need_iw > *liw) {
+      info[0] = -3;
+      info[1] = static_cast<int>(need_iw);
+      return;
+    }
+    if (nnz_l + n > *la) {
+      info[0] = -4;
+      info[1] = static_cast<int>(nnz_l + n);
+      return;
+    }
+    iw[3] = 0;  // invalid while being written
+    std::copy(perm, perm + n, iw + off_perm);
+    std::copy(parent.begin(), parent.end(), iw + off_parent);
+    iw[off_lp] = 0;
+    for (int k = 0; k < n; ++k) iw[off_lp + k + 1] = iw[off_lp + k] + counts[k];
+    std::vector<int>& pinv = sc.pinv;
+    pinv.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) pinv[perm[k]] = k;
+    const Upper u = permuted_upper(n, nz, irn, icn, pinv.data());
+    std::copy(u.p.begin(), u.p.end(), iw + off_up);
+    std::copy(u.i.begin(), u.i.end(), iw + off_ui);
+    std::copy(u.src.begin(), u.src.end(), iw + off_usrc);
+    iw[1] = n;
+    iw[2] = static_cast<int>(nnz_l);
+    iw[4] = nz;
+    iw[5] = off_lp;
+    iw[6] = off_li;
+    iw[7] = 0;
+    iw[3] = stamp;
   }
-  if (need_a > *la) {
+  if (nnz_l + n > *la) {
     info[0] = -4;
-    info[1] = static_cast<int>(need_a);
+    info[1] = static_cast<int>(nnz_l + n);
     return;
   }
-  const std::vector<int> pinv = inverse(n, perm);
-  const Upper u = permuted_upper(n, nz, irn, icn, pinv.data());
-  std::vector<double> ax(static_cast<std::size_t>(nz));
-  for (std::size_t q = 0; q < ax.size(); ++q) ax[q] = a[u.src[q]];  // before a is overwritten
-
-  iw[0] = kMagic;
-  iw[1] = n;
-  iw[2] = static_cast<int>(nnz_l);
-  iw[3] = 0;
-  std::copy(perm, perm + n, iw + kHeader);
-  int* lp = iw + kHeader + n;
-  int* li = lp + n + 1;
+  const int* parent = iw + off_parent;
+  const int* lp = iw + off_lp;
+  const int* up = iw + off_up;
+  const int* ui = iw + off_ui;
+  const int* usrc = iw + off_usrc;
+  int* li = iw + off_li;
+  std::vector<double>& ax = sc.ax;
+  ax.resize(static_cast<std::size_t>(nz));
+  for (int q = 0; q < nz; ++q) ax[q] = a[usrc[q]];  // before a is overwritten
+  iw[0] = 0;  // no valid factors until the end
   double* lx = a;
   double* d = a + nnz_l;
-  lp[0] = 0;
-  for (int k = 0; k < n; ++k) lp[k + 1] = lp[k] + counts[k];
 
-  // Davis's ldl_numeric; an exactly zero pivot means a singular matrix.
-  std::vector<double> y(static_cast<std::size_t>(n), 0.0);
-  std::vector<int> pattern(static_cast<std::size_t>(n)), flag(static_cast<std::size_t>(n)),
-      lnz(static_cast<std::size_t>(n), 0);
+  // Davis's ldl_numeric (up-looking); an exactly zero pivot means a singular matrix.
+  std::vector<double>& y = sc.y;
+  y.assign(static_cast<std::size_t>(n), 0.0);
+  std::vector<int>& pattern = sc.pattern;
+  std::vector<int>& flag = sc.flag;
+  std::vector<int>& lnz = sc.lnz;
+  pattern.resize(static_cast<std::size_t>(n));
+  flag.resize(static_cast<std::size_t>(n));
+  lnz.assign(static_cast<std::size_t>(n), 0);
   int negative = 0, singular_at = -1;
   for (int k = 0; k < n; ++k) {
     int top = n;
     flag[k] = k;
-    for (int p = u.p[k]; p < u.p[k + 1]; ++p) {
-      int i = u.i[p];
+    for (int p = up[k]; p < up[k + 1]; ++p) {
+      int i = ui[p];
       y[i] += ax[p];
       int len = 0;
       for (; flag[i] != k; i = parent[i]) {
@@ -291,13 +362,12 @@ extern "C" void ldl_ma27bd(int* n_, int* nz_, const int* irn, const int* icn, do
     }
     if (dk < 0.0) ++negative;
   }
-  *maxfrt = std::max(1, n);  // MA27CD's work array W: n doubles
   if (singular_at >= 0) {
     info[0] = 3;  // rank deficient: Ipopt reports a singular system and regularizes
     info[1] = singular_at;
-    iw[0] = 0;    // no valid factors
-    return;
+    return;       // iw[0] = 0: no valid factors
   }
+  iw[0] = kMagic;
   info[14] = negative;
 }
 
@@ -309,9 +379,9 @@ extern "C" void ldl_ma27cd(int* n_, double* a, int*, int* iw, int*, double* w, i
     return;
   }
   const long long nnz_l = iw[2];
-  const int* perm = iw + kHeader;
-  const int* lp = perm + n;
-  const int* li = lp + n + 1;
+  const int* perm = iw + kHeaderInts;
+  const int* lp = iw + iw[5];
+  const int* li = iw + iw[6];
   const double* lx = a;
   const double* d = a + nnz_l;
   double* x = w;
