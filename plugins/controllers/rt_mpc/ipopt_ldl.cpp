@@ -193,6 +193,16 @@ Scratch& scratch() {
 //   Up (n+1), Ui (nz), Usrc (nz) — the elimination tree, L's column pointers and the permuted
 //   upper triangle of K with the triplet of each entry — and last the numeric pattern Li (nnz(L)).
 constexpr int kHeaderInts = 8;
+
+// Pivot given to a dual node whose pivot is exactly zero: a huge negative pivot sets that
+// component of the solution to 0 and decouples the row from the rest (the "infinite pivot" of
+// Cholesky-based interior-point codes for dependent rows, S. J. Wright 1999). Counted as
+// negative, so the inertia is that of the full-rank system. Ipopt's iterative refinement and its
+// convergence test on the true KKT residuals still apply.
+constexpr double kDependentPivot = -1e100;
+// At most this many per factorization (on the stored ell-day1 problems, 2-4 avoid nearly all
+// MUMPS fallbacks; more let some solves stall, see README "Performance").
+constexpr int kMaxDependent = 4;
 long long iw_needed(int n, int nz, long long nnz_l) {
   return kHeaderInts + 4LL * n + 2 + 2LL * nz + nnz_l;
 }
@@ -318,7 +328,12 @@ extern "C" void ldl_ma27bd(int* n_, int* nz_, const int* irn, const int* icn, do
   double* lx = a;
   double* d = a + nnz_l;
 
-  // Davis's ldl_numeric (up-looking); an exactly zero pivot means a singular matrix.
+  // Davis's ldl_numeric (up-looking). A dual pivot that is exactly zero belongs to a row that is
+  // dependent on earlier rows at this iterate (typically two rows sharing a primal whose 1/D
+  // swamps their other terms, e.g. the two rows of an absolute value with its auxiliary inside
+  // its bounds): it gets kDependentPivot, up to kMaxDependent of them. Any other zero pivot, or
+  // more such rows (a rank-deficient block, which Ipopt's regularization handles better): a
+  // singular matrix.
   std::vector<double>& y = sc.y;
   y.assign(static_cast<std::size_t>(n), 0.0);
   std::vector<int>& pattern = sc.pattern;
@@ -327,7 +342,7 @@ extern "C" void ldl_ma27bd(int* n_, int* nz_, const int* irn, const int* icn, do
   pattern.resize(static_cast<std::size_t>(n));
   flag.resize(static_cast<std::size_t>(n));
   lnz.assign(static_cast<std::size_t>(n), 0);
-  int negative = 0, singular_at = -1;
+  int negative = 0, singular_at = -1, dependent = 0;
   for (int k = 0; k < n; ++k) {
     int top = n;
     flag[k] = k;
@@ -354,6 +369,10 @@ extern "C" void ldl_ma27bd(int* n_, int* nz_, const int* irn, const int* icn, do
       li[p2] = k;
       lx[p2] = lki;
       ++lnz[i];
+    }
+    if (dk == 0.0 && cls[perm[k]] == 1 && dependent < kMaxDependent) {
+      dk = kDependentPivot;
+      ++dependent;
     }
     d[k] = dk;
     if (dk == 0.0 || !std::isfinite(dk)) {
