@@ -188,6 +188,9 @@ class IpoptBackend final : public LpBackend {
       o->SetNumericValue("first_hessian_perturbation", 1e-8);
       o->SetNumericValue("tol", 1e-12);
       o->SetIntegerValue("max_iter", 100);
+      // y starts at 0 instead of Ipopt's least-squares estimate: one factorization (of a
+      // different matrix) less per solve; same iteration counts on all stored problems.
+      o->SetNumericValue("constr_mult_init_max", 0.0);
       if (fast_->Initialize("") != Ipopt::Solve_Succeeded) fast_ = nullptr;
     }
   }
