@@ -191,6 +191,9 @@ class IpoptBackend final : public LpBackend {
       // y starts at 0 instead of Ipopt's least-squares estimate: one factorization (of a
       // different matrix) less per solve; same iteration counts on all stored problems.
       o->SetNumericValue("constr_mult_init_max", 0.0);
+      // Iterative refinement only when the residual of a solve asks for it (Ipopt still checks
+      // every solve against residual_ratio_max), not one forced step per solve.
+      o->SetIntegerValue("min_refinement_steps", 0);
       if (fast_->Initialize("") != Ipopt::Solve_Succeeded) fast_ = nullptr;
     }
   }
