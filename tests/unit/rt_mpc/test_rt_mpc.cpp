@@ -149,6 +149,64 @@ TEST(RtMpcIpoptLdl, SolvesAKktSystemAndReportsItsInertia) {
   EXPECT_EQ(info[0], 3);
 }
 
+// Rows that are dependent at the current iterate (here: m dual rows that all have the same single
+// entry on one primal, no delta_c) cancel to an exactly zero dual pivot. Up to 4 of them are
+// decoupled (infinite pivot, counted as negative: the inertia of the full-rank system) and a
+// consistent right-hand side is solved exactly; with more the matrix is reported singular.
+TEST(RtMpcIpoptLdl, DecouplesUpToFourDependentRowsAndReportsMoreAsSingular) {
+  using namespace evgrid::rt_mpc::ldl_detail;
+  for (const int m : {2, 5, 6}) {
+    const int n = 1 + m;
+    std::vector<int> irn, icn;
+    std::vector<double> val;
+    std::vector<std::vector<double>> K(n, std::vector<double>(n, 0.0));
+    auto add = [&](int i, int j, double v) {
+      irn.push_back(i + 1);
+      icn.push_back(j + 1);
+      val.push_back(v);
+      K[i][j] += v;
+      if (i != j) K[j][i] += v;
+    };
+    add(0, 0, 2.0);
+    for (int r = 1; r <= m; ++r) {
+      add(r, 0, 1.5);
+      add(r, r, 0.0);  // Ipopt passes the (zero) delta_c diagonal
+    }
+    int N = n, NZ = static_cast<int>(val.size()), icntl[30], info[20], nsteps = 0, iflag = 0, maxfrt = 0;
+    double cntl[5], ops = 0.0;
+    ldl_ma27id(icntl, cntl);
+    std::vector<int> ikeep(3 * n), iw1(2 * n), iw(1);
+    int liw = 1;
+    ldl_ma27ad(&N, &NZ, irn.data(), icn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl,
+               cntl, info, &ops);
+    ASSERT_EQ(info[0], 0);
+    liw = 5 * info[5];
+    iw.assign(liw, 0);
+    int la = std::max(NZ, 5 * info[4]);
+    std::vector<double> a(la);
+    std::copy(val.begin(), val.end(), a.begin());
+    ldl_ma27bd(&N, &NZ, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt,
+               iw1.data(), icntl, cntl, info);
+    if (m - 1 > 4) {  // the first dual row is independent, the other m - 1 are dependent
+      EXPECT_EQ(info[0], 3) << "m = " << m;
+      continue;
+    }
+    ASSERT_EQ(info[0], 0) << "m = " << m;
+    EXPECT_EQ(info[14], m) << "m = " << m;
+    std::vector<double> x0(n), b(n, 0.0), x, w(maxfrt);
+    for (int i = 0; i < n; ++i) x0[i] = 1.0 + i;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) b[i] += K[i][j] * x0[j];
+    x = b;
+    ldl_ma27cd(&N, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, x.data(), iw1.data(), &nsteps, icntl, cntl);
+    for (int i = 0; i < n; ++i) {
+      double r = -b[i];
+      for (int j = 0; j < n; ++j) r += K[i][j] * x[j];
+      EXPECT_NEAR(r, 0.0, 1e-12) << "m = " << m << ", row " << i;
+    }
+  }
+}
+
 // The fast path carries the speed: on the problems recorded along ell-day1 Ipopt must succeed with
 // the LDL^T, without falling back to MUMPS.
 TEST(RtMpcBackends, IpoptSolvesTheRecordedProblemsWithoutTheMumpsFallback) {
