@@ -171,6 +171,9 @@ class IpoptBackend final : public LpBackend {
       // MUMPS: the default workspace is 10x its estimate, costly to allocate on every call for
       // these small LPs; Ipopt enlarges it itself when a factorization needs more.
       o->SetIntegerValue("mumps_mem_percent", 20);
+      // As on the LDL path: no least-squares multiplier estimate, refinement only on demand.
+      o->SetNumericValue("constr_mult_init_max", 0.0);
+      o->SetIntegerValue("min_refinement_steps", 0);
       mumps_status_ = mumps_->Initialize("");
     }
     if (install_ipopt_ldl()) {
