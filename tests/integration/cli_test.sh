@@ -48,7 +48,7 @@ plan_err "robust with one member" 2 '--members: --offset robust needs at least 2
   traces/ell/day1/forecast.toml --offset robust --members 1
 plan_err "a quantile out of range" 2 '--quantile: expected 0, a value in (0, 0.5) or auto; got' \
   traces/ell/day1/forecast.toml --offset robust --members 2 --quantile 0.7
-plan_err "robust options without robust" 2 '--soc-target, --quantile and --lossless: only with --offset robust' \
+plan_err "robust options without robust" 2 '--soc-target, --quantile, --lossless and --envelope: only with --offset robust' \
   traces/ell/day1/forecast.toml --soc-target 0.5
 plan_err "an ensemble wider than the SoC window" 3 'infeasible: the forecast scenarios span more energy than the SoC window' \
   traces/ell/day1/forecast.toml --offset robust --members 4

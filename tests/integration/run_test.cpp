@@ -159,6 +159,100 @@ TEST(Run, ActuationClipsToTheDeviceRatingsAndRecordsIt) {
   EXPECT_NEAR(std::stod(last.substr(last.rfind(',') + 1)), 0.74, 1e-9);
 }
 
+// robust_plan re-plans every day from the SoC measured at its start: the battery is charged at
+// 2 kW all along (test_setpoint), so day 2 starts at SoC 0.652 and its plan's offset discharges the
+// point forecast back to day 1's start (0.5 +- 0.02); the no-control run tracks the same plans.
+TEST(Run, RobustPlanPlansEveryDayFromTheMeasuredSoc) {
+  const fs::path dir = temp_dir("robust-plan-data");
+  fs::create_directories(dir);
+  const fs::path members = dir / "members.csv";
+  {
+    std::ofstream f(members);
+    f << "time,member_0,member_1,member_2,member_3\n";
+    for (int y = 0; y < 2 * 288; ++y) {
+      const int minutes = 5 * y;
+      char t[64];
+      std::snprintf(t, sizeof t, "2023-05-%02dT%02d:%02d:00+02:00", 15 + minutes / 1440, minutes % 1440 / 60,
+                    minutes % 60);
+      const bool day_hours = minutes % 1440 >= 8 * 60 && minutes % 1440 < 18 * 60;
+      f << t << ',' << (day_hours ? 18 : 20) << ",19," << (day_hours ? 22 : 20) << ",21\n";  // mean 20 kW
+    }
+  }
+  const std::string body = "start = 2023-05-15T00:00:00+02:00\ndays = 2\nplugin_path = [\"" +
+                           std::string(EVGRID_TEST_PLUGIN_DIR) + "\"]\n"
+                           "[devices.bat]\nplugin = \"bess\"\ncapacity_kwh = 300\ns_max_kva = 150\nsoc_init = 0.5\n"
+                           "[planner]\nplugin = \"robust_plan\"\nmembers = \"" + members.string() + "\"\n"
+                           "[controller]\nplugin = \"test_setpoint\"\np_kw = 2\n";
+  const fs::path out = temp_dir("robust-plan");
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  evgrid::Simulation sim(evgrid::load_scenario(write_scenario("robust-plan", body), o));
+  sim.run();
+  const nlohmann::json m = metrics(out);
+  ASSERT_EQ(m["status"], "finished");
+  // The plan's offset energy per day, from tracking_errors.csv (plan - members' mean of 20 kW).
+  auto te = lines(slurp(out / "tracking_errors.csv"));
+  ASSERT_EQ(te.size(), 1u + 2 * 288);
+  double offset_kwh[2] = {0, 0};
+  for (std::size_t i = 1; i < te.size(); ++i) {
+    const std::string& r = te[i];
+    const std::size_t a = r.find(','), b = r.find(',', a + 1);
+    offset_kwh[(i - 1) / 288] += (std::stod(r.substr(a + 1, b - a - 1)) - 20.0) * 5.0 / 60.0;
+  }
+  // Day 1 starts at the target: the point forecast ends within +-0.02 x 300 kWh of it.
+  EXPECT_LE(std::abs(offset_kwh[0]), 0.02 * 300 / 0.95 + 1e-6) << offset_kwh[0];
+  // Day 2 starts 48 kWh x 0.95 = 45.6 kWh above it: the offset discharges 0.132 .. 0.172 x 300 kWh
+  // (delivered, x eta_d = 0.95).
+  EXPECT_LE(offset_kwh[1], -0.132 * 300 * 0.95 + 1e-6) << offset_kwh[1];
+  EXPECT_GE(offset_kwh[1], -0.172 * 300 * 0.95 - 1e-6) << offset_kwh[1];
+  // The no-control counterfactual (battery idle, another SoC at day 2) is judged against the same
+  // plans: its RMSE in metrics.json is that of no_control_p_gcp_kw - p_disp_kw in tracking_errors.csv.
+  double sq = 0.0;
+  for (std::size_t i = 1; i < te.size(); ++i) {
+    std::vector<double> v;
+    std::stringstream ss(te[i]);
+    std::string c;
+    std::getline(ss, c, ',');  // time
+    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
+    ASSERT_EQ(v.size(), 5u);
+    const double e = v[3] - v[0];  // no_control_p_gcp_kw - p_disp_kw
+    sq += e * e;
+  }
+  EXPECT_NEAR(m["no_control"]["tracking"]["rmse_kw"].get<double>(), std::sqrt(sq / 576.0), 1e-6);
+}
+
+TEST(Run, RobustPlanWithoutEnsembleRowsForADayFailsTheRunNamingTheFile) {
+  const fs::path dir = temp_dir("robust-plan-short");
+  fs::create_directories(dir);
+  const fs::path members = dir / "members.csv";
+  {
+    std::ofstream f(members);
+    f << "time,member_0,member_1\n";
+    for (int y = 0; y < 288; ++y)  // one day only
+      f << "2023-05-15T" << (y * 5 / 60 < 10 ? "0" : "") << y * 5 / 60 << ":" << (y * 5 % 60 < 10 ? "0" : "")
+        << y * 5 % 60 << ":00+02:00,20,21\n";
+  }
+  const std::string body = "start = 2023-05-15T00:00:00+02:00\ndays = 2\nplugin_path = [\"" +
+                           std::string(EVGRID_TEST_PLUGIN_DIR) + "\"]\n"
+                           "[devices.bat]\nplugin = \"bess\"\ncapacity_kwh = 300\ns_max_kva = 150\n"
+                           "[planner]\nplugin = \"robust_plan\"\nmembers = \"" + members.string() + "\"\n"
+                           "[controller]\nplugin = \"test_setpoint\"\n";
+  const fs::path out = temp_dir("robust-plan-short-out");
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  evgrid::Simulation sim(evgrid::load_scenario(write_scenario("robust-plan-short", body), o));
+  try {
+    sim.run();
+    FAIL() << "the run should fail";
+  } catch (const evgrid::Error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("members.csv"), std::string::npos) << w;
+    EXPECT_NE(w.find("no ensemble row for the dispatch period starting 2023-05-15T22:00:00Z (day 1"), std::string::npos)
+        << w;
+  }
+  EXPECT_EQ(metrics(out)["status"], "failed");
+}
+
 TEST(Run, AFailedRunIsNotMarkedFinished) {
   fs::path out = temp_dir("failed");
   // Two days, but the plan file covers only the first: the planner fails at the second midnight.

@@ -38,5 +38,11 @@ for c in "${cases[@]}"; do
   # sessions are resampled with different seeds, plus the robust BESS offset (docs/planning.md):
   # the batteries' SoC stays in its window for the widest quantile envelope of the members that
   # fits (--quantile auto) and returns to its start at the end of each day.
-  "$EVGRID" plan "$name/forecast.toml" --members 100 --offset robust --quantile auto -o "$name/dispatch_plan.csv"
+  # The multi-day case also keeps the ensemble itself, for the robust_plan planner, which
+  # re-plans every simulated day from the SoC measured at its start (scenarios/ell-multiday.toml).
+  members_csv=()
+  # (--envelope: with 100 members over 4 days, one scenario per member is an LP of ~700 000 rows.)
+  [[ $days -gt 1 ]] && members_csv=(--members-csv "$name/forecast_members.csv" --envelope)
+  "$EVGRID" plan "$name/forecast.toml" --members 100 --offset robust --quantile auto -o "$name/dispatch_plan.csv" \
+      "${members_csv[@]}"
 done

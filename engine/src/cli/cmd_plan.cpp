@@ -112,6 +112,7 @@ void register_plan_command(CLI::App& app) {
   auto w_balance = std::make_shared<double>(0.1);
   auto w_peak = std::make_shared<double>(0.01);
   auto lossless = std::make_shared<bool>(false);
+  auto envelope = std::make_shared<bool>(false);
   auto members_csv = std::make_shared<std::string>();
   cmd->add_option("forecast_scenario", *file, "Scenario on day-ahead forecast traces")->required();
   cmd->add_option("-o,--output", *out, "Plan CSV to write")->required();
@@ -136,6 +137,9 @@ void register_plan_command(CLI::App& app) {
   cmd->add_option("--peak-weight", *w_peak,
                   "--offset robust: cost per kW of the offset's peak |F| against 1 per kWh of SoC margin (default 0.01)");
   cmd->add_flag("--lossless", *lossless, "--offset robust: neglect the batteries' efficiencies (eta = 1)");
+  cmd->add_flag("--envelope", *envelope,
+                "--offset robust: with quantile 0, the envelope of the members' cumulative energy (2 scenarios) "
+                "instead of every member (one scenario each: a large LP for many members or days)");
   cmd->add_option("--members-csv", *members_csv,
                   "Also write every member's GCP power (period means, kW) to this CSV: time,member_0,...");
   cmd->callback([=] {
@@ -173,8 +177,8 @@ void register_plan_command(CLI::App& app) {
         fail(sc.file.string() + ": --offset robust needs the batteries: expected at least one device with plugin = "
              "\"bess\" (its capacity_kwh, s_max_kva/p_max_kw, soc_min, soc_max, soc_init, eta_charge, eta_discharge "
              "are used; the uncontrolled forecast run leaves it idle)", 2);
-    } else if (*soc_target >= 0.0 || *quantile_s != "0" || *lossless) {
-      fail("--soc-target, --quantile and --lossless: only with --offset robust", 2);
+    } else if (*soc_target >= 0.0 || *quantile_s != "0" || *lossless || *envelope) {
+      fail("--soc-target, --quantile, --lossless and --envelope: only with --offset robust", 2);
     }
     // One forecast run per ensemble member (seeded devices such as resampled EV sessions differ
     // between members); the plan is the mean over the members.
@@ -223,6 +227,7 @@ void register_plan_command(CLI::App& app) {
       o.w_balance = *w_balance;
       o.w_peak = *w_peak;
       o.efficiencies = !*lossless;
+      o.envelope = *envelope;
       try {
         res = *quantile_s == "auto" ? plan::robust_offset_widest(pm.member_gcp(), batteries, o)
                                     : plan::robust_offset(pm.member_gcp(), batteries, o);
@@ -243,7 +248,7 @@ void register_plan_command(CLI::App& app) {
     if (robust) {
       f << " --soc-end-tol " << *soc_tol << " --quantile " << *quantile_s << " (used " << res.quantile << ")"
         << " --offset-weight " << *w_offset << " --balance-weight " << *w_balance << " --peak-weight " << *w_peak
-        << (*lossless ? " --lossless" : "");
+        << (*lossless ? " --lossless" : "") << (*envelope ? " --envelope" : "");
       if (*soc_target >= 0.0) f << " --soc-target " << *soc_target;
     } else {
       f << " --offset-kw " << *offset;

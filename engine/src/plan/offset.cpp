@@ -160,7 +160,7 @@ OffsetResult robust_offset(const std::vector<std::vector<double>>& members_kw, c
   std::vector<std::vector<double>> scen;  // the scenarios of the SoC rows
   scen.push_back(std::vector<double>(n, 0.0));  // s = 0: the point forecast (terminal rows)
   std::vector<double> r_lo(n), r_hi(n);         // per-period range of the power rows
-  if (o.quantile == 0.0) {
+  if (o.quantile == 0.0 && !o.envelope) {
     for (const auto& r : resid) scen.push_back(r);
     for (std::size_t y = 0; y < n; ++y) {
       r_lo[y] = r_hi[y] = 0.0;

@@ -120,6 +120,27 @@ TEST(RobustOffset, EveryMemberStaysInTheWindowAndThePointForecastReturnsToTheSta
   EXPECT_GT(before, 15.0);
 }
 
+TEST(RobustOffset, TheEnvelopeKeepsEveryMemberInTheWindowWithTwoScenarios) {
+  // The members of this ensemble never cross (each one's cumulative deviation keeps its rank), so
+  // the envelope's paths are members and the LP must give the member LP's worst margin.
+  const auto m = ensemble(kSkewed);
+  const Battery b = battery();
+  OffsetOptions o = hourly();
+  const OffsetResult every = robust_offset(m, {b}, o);
+  o.envelope = true;
+  const OffsetResult r = robust_offset(m, {b}, o);
+  ASSERT_TRUE(r.feasible) << r.message;
+  EXPECT_EQ(r.scenarios, 2);
+  EXPECT_NEAR(r.margin_kwh, every.margin_kwh, 1e-6);
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const auto soc = simulate_soc(b, member_power(m, k, r.offset_kw), 1.0);
+    for (std::size_t y = 0; y < 24; ++y) {
+      EXPECT_GE(soc[y], 0.2 - 1e-6) << "member " << k << " period " << y;
+      EXPECT_LE(soc[y], 0.9 + 1e-6) << "member " << k << " period " << y;
+    }
+  }
+}
+
 TEST(RobustOffset, TheOffsetReturnsTheSocToAnotherTarget) {
   const auto m = ensemble({-0.5, 0.0, 0.5});
   OffsetOptions o = hourly();

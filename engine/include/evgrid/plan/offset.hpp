@@ -40,6 +40,12 @@ struct OffsetOptions {
   /// 0: every member is a scenario (the envelope of the ensemble). In (0, 0.5): two scenarios,
   /// the per-period q and 1−q quantiles of the members' cumulative energy deviation.
   double quantile = 0.0;
+  /// With quantile = 0: two scenarios, the lowest and the highest cumulative energy deviation of
+  /// the members in every period (their envelope), instead of one scenario per member. The same
+  /// rows for the upper SoC bound (linear in the cumulative energy); the lower bound's losses are
+  /// those of the envelope path. An LP of 3 trajectories whatever the ensemble size (one per
+  /// member: 100 members over a day make ~170 000 rows).
+  bool envelope = false;
   double w_offset = 1e-3;            ///< cost per kWh of |F| (1 per kWh of worst margin)
   /// Reward of the mean over periods of each period's margin (1 per kWh of worst margin):
   /// centres the envelope in every period; 0: only the worst period counts.
