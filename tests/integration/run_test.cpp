@@ -219,6 +219,12 @@ TEST(Run, RobustPlanPlansEveryDayFromTheMeasuredSoc) {
     sq += e * e;
   }
   EXPECT_NEAR(m["no_control"]["tracking"]["rmse_kw"].get<double>(), std::sqrt(sq / 576.0), 1e-6);
+  // Each day's plan is reported in events.csv.
+  const std::string ev = slurp(out / "events.csv");
+  EXPECT_NE(ev.find(",planner,plan,\"day 0 (2023-05-14T22:00:00Z): quantiles 0.00-1.00 of 4 members"), std::string::npos)
+      << ev;
+  EXPECT_NE(ev.find("day 1 (2023-05-15T22:00:00Z): quantiles"), std::string::npos) << ev;
+  EXPECT_NE(ev.find("aggregate SoC 0.652 at the start"), std::string::npos) << ev;
 }
 
 TEST(Run, RobustPlanWithoutEnsembleRowsForADayFailsTheRunNamingTheFile) {

@@ -25,7 +25,7 @@ extern "C" {
 #endif
 
 /* Version of the plugin API described here and in evgrid/sdk.hpp. */
-#define EVGRID_PLUGIN_API_VERSION 2u  /* 2: PlannerInput::status */
+#define EVGRID_PLUGIN_API_VERSION 2u  /* 2: PlannerInput::status, PlannerInput::events */
 #define EVGRID_PLUGIN_ENTRY_SYMBOL "evgrid_plugin_entry_v1"
 
 #if defined(__GNUC__)

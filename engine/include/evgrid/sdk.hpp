@@ -113,6 +113,11 @@ class Device {
 // ---------------------------------------------------------------------------------------------
 // Dispatch planners
 
+struct PlannerEvent {
+  std::string kind;    ///< e.g. "plan"
+  std::string detail;  ///< one line
+};
+
 struct PlannerInput {
   double day_start_s = 0.0;      ///< UTC seconds of local midnight of the day to plan
   int day_index = 0;             ///< 0 for the first simulated day
@@ -122,6 +127,9 @@ struct PlannerInput {
   /// The devices' measured states at the day's first control step (scenario order, as the
   /// controller's ControllerInput::status): e.g. the batteries' SoC a day-ahead stage plans from.
   std::span<const std::vector<PointStatus>> status;
+  /// Where the planner may say what it did (each entry a line of events.csv, source "planner",
+  /// e.g. kind "plan" with the chosen scenarios and margins). Never null when the host calls.
+  std::vector<PlannerEvent>* events = nullptr;
 };
 
 /// Produces the dispatch plan p_disp_y (kW at the GCP, load convention), one value per dispatch

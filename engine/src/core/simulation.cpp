@@ -358,7 +358,10 @@ void Simulation::Impl::control_step() {
       pin.period_s = sc.dispatch_period_s;
       pin.devices = descs;
       pin.status = meas.devices;
+      std::vector<PlannerEvent> planner_events;
+      pin.events = &planner_events;
       planner->plan(pin, plan);
+      for (const PlannerEvent& e : planner_events) event(t, "planner", e.kind, e.detail);
       for (std::size_t i = 0; i < plan.size(); ++i) {
         if (!std::isfinite(plan[i])) {
           throw RunError("planner '" + sc.planner.library->name() + "' returned a non-finite value for period " +

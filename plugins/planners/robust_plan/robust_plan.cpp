@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -124,6 +125,17 @@ class RobustPlan final : public evgrid::Planner {
     }
     if (!r.feasible)
       throw evgrid::Error("robust_plan: " + day + " (aggregate SoC " + std::to_string(agg.soc_init) + "): " + r.message);
+    if (in.events != nullptr) {
+      char line[400];
+      std::snprintf(line, sizeof line,
+                    "%s: quantiles %.2f-%.2f of %zu members (%d scenarios), worst margin %.1f kWh; aggregate SoC %.3f "
+                    "at the start, point forecast %.3f at the end (target %.3f), envelope [%.3f, %.3f]",
+                    day.c_str(), r.quantile, 1.0 - r.quantile, members.size(), r.scenarios, r.margin_kwh,
+                    r.soc_start, r.soc_point.back(), r.soc_target,
+                    *std::min_element(r.soc_low.begin(), r.soc_low.end()),
+                    *std::max_element(r.soc_high.begin(), r.soc_high.end()));
+      in.events->push_back({"plan", line});
+    }
     for (int y = 0; y < in.periods; ++y) {
       double mean = 0.0;
       for (const auto& m : members) mean += m[static_cast<std::size_t>(y)];
