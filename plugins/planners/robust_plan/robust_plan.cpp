@@ -58,7 +58,7 @@ class RobustPlan final : public evgrid::Planner {
         used = 0;
       }
       if (used == 0 || used != q.size() || !(v >= 0.0 && v < 0.5))
-        throw evgrid::Error("robust_plan: quantile: expected auto, 0 or a value in (0, 0.5); got '" + q + "'");
+        ps.fail("quantile", "expected auto, 0 or a value in (0, 0.5); got '" + q + "'");
       options_.quantile = v;
     }
     options_.envelope = ps.string("scenarios") == "envelope";
