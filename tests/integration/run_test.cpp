@@ -221,9 +221,9 @@ TEST(Run, RobustPlanPlansEveryDayFromTheMeasuredSoc) {
   EXPECT_NEAR(m["no_control"]["tracking"]["rmse_kw"].get<double>(), std::sqrt(sq / 576.0), 1e-6);
   // Each day's plan is reported in events.csv.
   const std::string ev = slurp(out / "events.csv");
-  EXPECT_NE(ev.find(",planner,plan,\"day 0 (2023-05-14T22:00:00Z): quantiles 0.00-1.00 of 4 members"), std::string::npos)
+  EXPECT_NE(ev.find(",planner,plan,\"day 0 (2023-05-15): quantiles 0.00-1.00 of 4 members"), std::string::npos)
       << ev;
-  EXPECT_NE(ev.find("day 1 (2023-05-15T22:00:00Z): quantiles"), std::string::npos) << ev;
+  EXPECT_NE(ev.find("day 1 (2023-05-16): quantiles"), std::string::npos) << ev;
   EXPECT_NE(ev.find("aggregate SoC 0.652 at the start"), std::string::npos) << ev;
 }
 
@@ -253,7 +253,7 @@ TEST(Run, RobustPlanWithoutEnsembleRowsForADayFailsTheRunNamingTheFile) {
   } catch (const evgrid::Error& e) {
     const std::string w = e.what();
     EXPECT_NE(w.find("members.csv"), std::string::npos) << w;
-    EXPECT_NE(w.find("no ensemble row for the dispatch period starting 2023-05-15T22:00:00Z (day 1"), std::string::npos)
+    EXPECT_NE(w.find("no ensemble row for the dispatch period starting 2023-05-16T00:00:00+02:00 (day 1 (2023-05-16), period 0"), std::string::npos)
         << w;
   }
   EXPECT_EQ(metrics(out)["status"], "failed");

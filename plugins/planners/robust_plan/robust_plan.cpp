@@ -69,9 +69,11 @@ class RobustPlan final : public evgrid::Planner {
     options_.w_peak = ps.number("peak_weight");
   }
 
+  void init(const evgrid::RunInfo& run) override { utc_offset_min_ = run.utc_offset_min; }
+
   void plan(const evgrid::PlannerInput& in, std::span<double> out) override {
     const std::string day = "day " + std::to_string(in.day_index) + " (" +
-                            evgrid::io::format_iso8601(in.day_start_s, 0) + ")";
+                            evgrid::io::format_iso8601(in.day_start_s, utc_offset_min_).substr(0, 10) + ")";
     // The day's rows of the ensemble.
     const auto& t = series_->times();
     std::vector<std::vector<double>> members(members_.size(), std::vector<double>(static_cast<std::size_t>(in.periods)));
@@ -81,7 +83,7 @@ class RobustPlan final : public evgrid::Planner {
       if (it == t.end() || std::fabs(*it - ty) > 1e-6)
         throw evgrid::InputError(file_, 0,
                                  "no ensemble row for the dispatch period starting " +
-                                     evgrid::io::format_iso8601(ty, 0) + " (" + day + ", period " + std::to_string(y) +
+                                     evgrid::io::format_iso8601(ty, utc_offset_min_) + " (" + day + ", period " + std::to_string(y) +
                                      "); expected one row per period, stamped with its start");
       const std::size_t row = static_cast<std::size_t>(it - t.begin());
       for (std::size_t m = 0; m < members_.size(); ++m)
@@ -151,6 +153,7 @@ class RobustPlan final : public evgrid::Planner {
   bool widest_ = false;
   double soc_target_ = -1.0;
   double first_soc_ = -1.0;
+  int utc_offset_min_ = 0;
 };
 
 }  // namespace
