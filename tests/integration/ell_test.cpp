@@ -41,19 +41,27 @@ Table read_csv(const fs::path& p) {
   return t;
 }
 
+// Runs scenarios/<name>.toml into a fresh temporary directory; returns its metrics.json (the
+// directory stays for the caller to read and remove).
+nlohmann::json run_scenario(const std::string& name, const fs::path& out, evgrid::Scenario* scenario = nullptr) {
+  fs::remove_all(out);
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  evgrid::Scenario sc = evgrid::load_scenario(fs::path(EVGRID_SOURCE_DIR) / "scenarios" / (name + ".toml"), o);
+  if (scenario != nullptr) *scenario = sc;
+  evgrid::Simulation sim(sc);
+  sim.run();
+  std::ifstream mf(out / "metrics.json");
+  return nlohmann::json::parse(mf);
+}
+
 class EllScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EllScenario, RunsOnTheAcLoadFlowWithinTheDeviceLimitsAndBalancesEnergy) {
   const fs::path out = fs::temp_directory_path() / ("evgrid-test-" + GetParam() + "-" + std::to_string(getpid()));
-  fs::remove_all(out);
-  evgrid::ScenarioOverrides o;
-  o.output_dir = out;
-  evgrid::Scenario sc = evgrid::load_scenario(fs::path(EVGRID_SOURCE_DIR) / "scenarios" / (GetParam() + ".toml"), o);
+  evgrid::Scenario sc;
+  const nlohmann::json m = run_scenario(GetParam(), out, &sc);
   ASSERT_EQ(sc.grid.model, "file");
-  evgrid::Simulation sim(sc);
-  sim.run();
-  std::ifstream mf(out / "metrics.json");
-  const nlohmann::json m = nlohmann::json::parse(mf);
   ASSERT_EQ(m["status"], "finished");
   ASSERT_EQ(m["grid"], "ell.toml");
   const auto& e = m["controller"]["energy"];
@@ -96,14 +104,7 @@ class EllDay : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EllDay, RtMpcTracksTenfoldBetterThanNoControlWithinTheGridLimits) {
   const fs::path out = fs::temp_directory_path() / ("evgrid-test-dw-" + GetParam() + "-" + std::to_string(getpid()));
-  fs::remove_all(out);
-  evgrid::ScenarioOverrides o;
-  o.output_dir = out;
-  evgrid::Scenario sc = evgrid::load_scenario(fs::path(EVGRID_SOURCE_DIR) / "scenarios" / (GetParam() + ".toml"), o);
-  evgrid::Simulation sim(sc);
-  sim.run();
-  std::ifstream mf(out / "metrics.json");
-  const nlohmann::json m = nlohmann::json::parse(mf);
+  const nlohmann::json m = run_scenario(GetParam(), out);
   ASSERT_EQ(m["status"], "finished");
   ASSERT_EQ(m["controller_plugin"], "rt_mpc");
   const auto& c = m["controller"];

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -159,30 +160,44 @@ TEST(Run, ActuationClipsToTheDeviceRatingsAndRecordsIt) {
   EXPECT_NEAR(std::stod(last.substr(last.rfind(',') + 1)), 0.74, 1e-9);
 }
 
+// A 5-minute ensemble file for robust_plan from 2023-05-15 00:00 (+02:00): `periods` rows, the
+// members of each row given by row(minutes since the start).
+fs::path write_members(const std::string& name, const std::string& header, int periods,
+                       const std::function<std::string(int)>& row) {
+  const fs::path dir = temp_dir(name);
+  fs::create_directories(dir);
+  const fs::path members = dir / "members.csv";
+  std::ofstream f(members);
+  f << "time," << header << "\n";
+  for (int y = 0; y < periods; ++y) {
+    const int minutes = 5 * y;
+    char t[64];
+    std::snprintf(t, sizeof t, "2023-05-%02dT%02d:%02d:00+02:00", 15 + minutes / 1440, minutes % 1440 / 60,
+                  minutes % 60);
+    f << t << ',' << row(minutes) << "\n";
+  }
+  return members;
+}
+
+// Two days, one 300 kWh bess, robust_plan on `members`, test_setpoint with `controller` as its parameters.
+std::string robust_plan_scenario(const fs::path& members, const std::string& controller) {
+  return "start = 2023-05-15T00:00:00+02:00\ndays = 2\nplugin_path = [\"" + std::string(EVGRID_TEST_PLUGIN_DIR) +
+         "\"]\n"
+         "[devices.bat]\nplugin = \"bess\"\ncapacity_kwh = 300\ns_max_kva = 150\nsoc_init = 0.5\n"
+         "[planner]\nplugin = \"robust_plan\"\nmembers = \"" + members.string() + "\"\n"
+         "[controller]\nplugin = \"test_setpoint\"\n" + controller;
+}
+
 // robust_plan re-plans every day from the SoC measured at its start: the battery is charged at
 // 2 kW all along (test_setpoint), so day 2 starts at SoC 0.652 and its plan's offset discharges the
 // point forecast back to day 1's start (0.5 +- 0.02); the no-control run tracks the same plans.
 TEST(Run, RobustPlanPlansEveryDayFromTheMeasuredSoc) {
-  const fs::path dir = temp_dir("robust-plan-data");
-  fs::create_directories(dir);
-  const fs::path members = dir / "members.csv";
-  {
-    std::ofstream f(members);
-    f << "time,member_0,member_1,member_2,member_3\n";
-    for (int y = 0; y < 2 * 288; ++y) {
-      const int minutes = 5 * y;
-      char t[64];
-      std::snprintf(t, sizeof t, "2023-05-%02dT%02d:%02d:00+02:00", 15 + minutes / 1440, minutes % 1440 / 60,
-                    minutes % 60);
-      const bool day_hours = minutes % 1440 >= 8 * 60 && minutes % 1440 < 18 * 60;
-      f << t << ',' << (day_hours ? 18 : 20) << ",19," << (day_hours ? 22 : 20) << ",21\n";  // mean 20 kW
-    }
-  }
-  const std::string body = "start = 2023-05-15T00:00:00+02:00\ndays = 2\nplugin_path = [\"" +
-                           std::string(EVGRID_TEST_PLUGIN_DIR) + "\"]\n"
-                           "[devices.bat]\nplugin = \"bess\"\ncapacity_kwh = 300\ns_max_kva = 150\nsoc_init = 0.5\n"
-                           "[planner]\nplugin = \"robust_plan\"\nmembers = \"" + members.string() + "\"\n"
-                           "[controller]\nplugin = \"test_setpoint\"\np_kw = 2\n";
+  const fs::path members =
+      write_members("robust-plan-data", "member_0,member_1,member_2,member_3", 2 * 288, [](int minutes) {
+        const bool day_hours = minutes % 1440 >= 8 * 60 && minutes % 1440 < 18 * 60;  // mean 20 kW
+        return std::string(day_hours ? "18" : "20") + ",19," + (day_hours ? "22" : "20") + ",21";
+      });
+  const std::string body = robust_plan_scenario(members, "p_kw = 2\n");
   const fs::path out = temp_dir("robust-plan");
   evgrid::ScenarioOverrides o;
   o.output_dir = out;
@@ -228,21 +243,9 @@ TEST(Run, RobustPlanPlansEveryDayFromTheMeasuredSoc) {
 }
 
 TEST(Run, RobustPlanWithoutEnsembleRowsForADayFailsTheRunNamingTheFile) {
-  const fs::path dir = temp_dir("robust-plan-short");
-  fs::create_directories(dir);
-  const fs::path members = dir / "members.csv";
-  {
-    std::ofstream f(members);
-    f << "time,member_0,member_1\n";
-    for (int y = 0; y < 288; ++y)  // one day only
-      f << "2023-05-15T" << (y * 5 / 60 < 10 ? "0" : "") << y * 5 / 60 << ":" << (y * 5 % 60 < 10 ? "0" : "")
-        << y * 5 % 60 << ":00+02:00,20,21\n";
-  }
-  const std::string body = "start = 2023-05-15T00:00:00+02:00\ndays = 2\nplugin_path = [\"" +
-                           std::string(EVGRID_TEST_PLUGIN_DIR) + "\"]\n"
-                           "[devices.bat]\nplugin = \"bess\"\ncapacity_kwh = 300\ns_max_kva = 150\n"
-                           "[planner]\nplugin = \"robust_plan\"\nmembers = \"" + members.string() + "\"\n"
-                           "[controller]\nplugin = \"test_setpoint\"\n";
+  const fs::path members = write_members("robust-plan-short", "member_0,member_1", 288,  // one day only
+                                         [](int) { return std::string("20,21"); });
+  const std::string body = robust_plan_scenario(members, "");
   const fs::path out = temp_dir("robust-plan-short-out");
   evgrid::ScenarioOverrides o;
   o.output_dir = out;

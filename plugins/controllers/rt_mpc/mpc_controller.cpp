@@ -139,9 +139,7 @@ void MpcController::fill_from_solution(const MpcInstance& inst, const MpcSolutio
 void MpcController::fill_previous(const ControllerInput& in, ControllerOutput& out) {
   for (std::size_t d = 0; d < in.devices.size() && d < out.setpoints.size(); ++d) {
     const DeviceDescription& dev = in.devices[d];
-    const bool controlled = (dev.type == "bess" && cfg_.instance.control_bess) ||
-                            (dev.type == "evcs" && cfg_.instance.control_evcs);
-    if (!controlled) continue;
+    if (!cfg_.instance.controls_bess(dev) && !cfg_.instance.controls_evcs(dev)) continue;
     for (std::size_t p = 0; p < in.status[d].size() && p < out.setpoints[d].size(); ++p) {
       const PointStatus& st = in.status[d][p];
       Setpoint prev{st.p_kw, st.q_kvar};

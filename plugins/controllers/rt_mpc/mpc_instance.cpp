@@ -71,8 +71,6 @@ class Reader {
   std::istream& is_;
 };
 
-bool is_type(const DeviceDescription& d, const char* t) { return d.type == t; }
-
 }  // namespace
 
 void write_instance(std::ostream& os, const MpcInstance& x) {
@@ -253,7 +251,7 @@ MpcInstance instance_from_input(const ControllerInput& in, const InstanceOptions
   for (std::size_t d = 0; d < n; ++d) {
     const DeviceDescription& dev = in.devices[d];
     const std::vector<PointStatus>& pts = in.status[d];
-    const bool is_bess = opt.control_bess && is_type(dev, "bess"), is_evcs = opt.control_evcs && is_type(dev, "evcs");
+    const bool is_bess = opt.controls_bess(dev), is_evcs = opt.controls_evcs(dev);
     double* fp = &x.fixed_p[d * H];
     double* fq = &x.fixed_q[d * H];
     if (is_bess || is_evcs) {

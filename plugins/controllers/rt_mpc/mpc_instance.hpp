@@ -107,6 +107,9 @@ struct InstanceOptions {
   /// request, batteries idle). The seed paper's four-day experiment controls the BESS only.
   bool control_bess = true;
   bool control_evcs = true;
+
+  bool controls_bess(const DeviceDescription& d) const { return control_bess && d.type == "bess"; }
+  bool controls_evcs(const DeviceDescription& d) const { return control_evcs && d.type == "evcs"; }
 };
 
 /// Notes from the translation, for the controller's events.

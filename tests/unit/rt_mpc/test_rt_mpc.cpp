@@ -93,60 +93,87 @@ TEST(RtMpcBackends, IpoptRetryAfterAStalledSolve) {
   for (std::size_t i = 0; i < si.ev_p.size(); ++i) EXPECT_NEAR(si.ev_p[i], sc.ev_p[i], 1e-3);
 }
 
-// The LDL^T behind Ipopt's MA27 interface (ipopt_ldl.hpp) on a KKT-shaped system
-// [D J^T; J -d I] given as one triangle with a duplicated entry: solves to round-off, reports the
-// inertia (one negative eigenvalue per row of J), and an exactly singular system as such.
-TEST(RtMpcIpoptLdl, SolvesAKktSystemAndReportsItsInertia) {
-  using namespace evgrid::rt_mpc::ldl_detail;
-  const int nx = 6, m = 3, n = nx + m;
-  std::vector<int> irn, icn;
-  std::vector<double> val;
-  std::vector<std::vector<double>> K(n, std::vector<double>(n, 0.0));
-  auto add = [&](int i, int j, double v) {  // 0-based, stored as given (either triangle)
+// A symmetric system for the LDL^T behind Ipopt's MA27 interface (ipopt_ldl.hpp), given as
+// triplets as Ipopt passes them (either triangle, duplicates summed), kept dense beside for residuals;
+// analyse/factor/solve call the MA27 entry points the way Ipopt does.
+struct Ma27System {
+  explicit Ma27System(int n) : n(n), K(n, std::vector<double>(n, 0.0)) {}
+  void add(int i, int j, double v) {  // 0-based
     irn.push_back(i + 1);
     icn.push_back(j + 1);
     val.push_back(v);
     K[i][j] += v;
     if (i != j) K[j][i] += v;
-  };
-  for (int i = 0; i < nx; ++i) add(i, i, i == 2 ? 0.0 : 0.5 + i);  // x2 free: zero diagonal
-  add(1, 1, 0.25);                                                  // a duplicate
-  for (int r = 0; r < m; ++r) {
-    add(nx + r, nx + r, -1e-8);
-    for (int j = 0; j < nx; ++j)
-      if ((j + r) % 2 == 0) (r % 2 == 0 ? add(nx + r, j, 1.0 + j + r) : add(j, nx + r, 2.0 - 0.5 * j));
   }
-  int N = n, NZ = static_cast<int>(val.size()), icntl[30], info[20], nsteps = 0, iflag = 0, maxfrt = 0;
-  double cntl[5], ops = 0.0;
-  ldl_ma27id(icntl, cntl);
-  std::vector<int> ikeep(3 * n), iw1(2 * n), iw(1);
-  int liw = 1;
-  ldl_ma27ad(&N, &NZ, irn.data(), icn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl,
-             cntl, info, &ops);
-  ASSERT_EQ(info[0], 0);
-  liw = 5 * info[5];  // Ipopt's default ma27_liw_init_factor and ma27_la_init_factor
-  iw.assign(liw, 0);
-  int la = std::max(NZ, 5 * info[4]);
-  std::vector<double> a(la);
-  std::copy(val.begin(), val.end(), a.begin());
-  ldl_ma27bd(&N, &NZ, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt,
-             iw1.data(), icntl, cntl, info);
-  ASSERT_EQ(info[0], 0);
-  EXPECT_EQ(info[14], m);  // negative eigenvalues
-  std::vector<double> b(n), x(n), w(maxfrt);
-  for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);
-  x = b;
-  ldl_ma27cd(&N, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, x.data(), iw1.data(), &nsteps, icntl, cntl);
-  for (int i = 0; i < n; ++i) {
-    double r = -b[i];
+  /// MA27AD then MA27BD on `values` (default: the added ones); returns INFO(1).
+  int analyse_and_factor() {
+    using namespace evgrid::rt_mpc::ldl_detail;
+    NZ = static_cast<int>(val.size());
+    ldl_ma27id(icntl, cntl);
+    ikeep.assign(3 * n, 0);
+    iw1.assign(2 * n, 0);
+    iw.assign(1, 0);
+    int liw1 = 1, iflag = 0;
+    double ops = 0.0;
+    ldl_ma27ad(&n, &NZ, irn.data(), icn.data(), iw.data(), &liw1, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl,
+               cntl, info, &ops);
+    if (info[0] != 0) return info[0];
+    liw = 5 * info[5];  // Ipopt's default ma27_liw_init_factor and ma27_la_init_factor
+    iw.assign(liw, 0);
+    la = std::max(NZ, 5 * info[4]);
+    a.assign(la, 0.0);
+    return factor(val);
+  }
+  /// MA27BD again (same structure) on other values; returns INFO(1).
+  int factor(const std::vector<double>& values) {
+    using namespace evgrid::rt_mpc::ldl_detail;
+    std::fill(a.begin(), a.end(), 0.0);
+    std::copy(values.begin(), values.end(), a.begin());
+    ldl_ma27bd(&n, &NZ, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt,
+               iw1.data(), icntl, cntl, info);
+    return info[0];
+  }
+  /// MA27CD: x = K^-1 b.
+  std::vector<double> solve(std::vector<double> b) {
+    using namespace evgrid::rt_mpc::ldl_detail;
+    std::vector<double> w(maxfrt);
+    ldl_ma27cd(&n, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, b.data(), iw1.data(), &nsteps, icntl, cntl);
+    return b;
+  }
+  double residual(int i, const std::vector<double>& x, double b_i) const {
+    double r = -b_i;
     for (int j = 0; j < n; ++j) r += K[i][j] * x[j];
-    EXPECT_NEAR(r, 0.0, 1e-9) << "row " << i;
+    return r;
   }
+
+  int n, NZ = 0, liw = 1, la = 0, nsteps = 0, maxfrt = 0, icntl[30] = {}, info[20] = {};
+  double cntl[5] = {};
+  std::vector<int> irn, icn, ikeep, iw1, iw;
+  std::vector<double> val, a;
+  std::vector<std::vector<double>> K;
+};
+
+// The LDL^T on a KKT-shaped system [D J^T; J -d I] given as one triangle with a duplicated entry:
+// solves to round-off, reports the inertia (one negative eigenvalue per row of J), and an exactly
+// singular system as such.
+TEST(RtMpcIpoptLdl, SolvesAKktSystemAndReportsItsInertia) {
+  const int nx = 6, m = 3, n = nx + m;
+  Ma27System k(n);
+  for (int i = 0; i < nx; ++i) k.add(i, i, i == 2 ? 0.0 : 0.5 + i);  // x2 free: zero diagonal
+  k.add(1, 1, 0.25);                                                  // a duplicate
+  for (int r = 0; r < m; ++r) {
+    k.add(nx + r, nx + r, -1e-8);
+    for (int j = 0; j < nx; ++j)
+      if ((j + r) % 2 == 0) (r % 2 == 0 ? k.add(nx + r, j, 1.0 + j + r) : k.add(j, nx + r, 2.0 - 0.5 * j));
+  }
+  ASSERT_EQ(k.analyse_and_factor(), 0);
+  EXPECT_EQ(k.info[14], m);  // negative eigenvalues
+  std::vector<double> b(n);
+  for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);
+  const std::vector<double> x = k.solve(b);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(k.residual(i, x, b[i]), 0.0, 1e-9) << "row " << i;
   // A zero column: singular.
-  std::fill(a.begin(), a.end(), 0.0);
-  ldl_ma27bd(&N, &NZ, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt,
-             iw1.data(), icntl, cntl, info);
-  EXPECT_EQ(info[0], 3);
+  EXPECT_EQ(k.factor(std::vector<double>(k.val.size(), 0.0)), 3);
 }
 
 // Rows that are dependent at the current iterate (here: m dual rows that all have the same single
@@ -154,56 +181,27 @@ TEST(RtMpcIpoptLdl, SolvesAKktSystemAndReportsItsInertia) {
 // decoupled (infinite pivot, counted as negative: the inertia of the full-rank system) and a
 // consistent right-hand side is solved exactly; with more the matrix is reported singular.
 TEST(RtMpcIpoptLdl, DecouplesUpToFourDependentRowsAndReportsMoreAsSingular) {
-  using namespace evgrid::rt_mpc::ldl_detail;
   for (const int m : {2, 5, 6}) {
     const int n = 1 + m;
-    std::vector<int> irn, icn;
-    std::vector<double> val;
-    std::vector<std::vector<double>> K(n, std::vector<double>(n, 0.0));
-    auto add = [&](int i, int j, double v) {
-      irn.push_back(i + 1);
-      icn.push_back(j + 1);
-      val.push_back(v);
-      K[i][j] += v;
-      if (i != j) K[j][i] += v;
-    };
-    add(0, 0, 2.0);
+    Ma27System k(n);
+    k.add(0, 0, 2.0);
     for (int r = 1; r <= m; ++r) {
-      add(r, 0, 1.5);
-      add(r, r, 0.0);  // Ipopt passes the (zero) delta_c diagonal
+      k.add(r, 0, 1.5);
+      k.add(r, r, 0.0);  // Ipopt passes the (zero) delta_c diagonal
     }
-    int N = n, NZ = static_cast<int>(val.size()), icntl[30], info[20], nsteps = 0, iflag = 0, maxfrt = 0;
-    double cntl[5], ops = 0.0;
-    ldl_ma27id(icntl, cntl);
-    std::vector<int> ikeep(3 * n), iw1(2 * n), iw(1);
-    int liw = 1;
-    ldl_ma27ad(&N, &NZ, irn.data(), icn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl,
-               cntl, info, &ops);
-    ASSERT_EQ(info[0], 0);
-    liw = 5 * info[5];
-    iw.assign(liw, 0);
-    int la = std::max(NZ, 5 * info[4]);
-    std::vector<double> a(la);
-    std::copy(val.begin(), val.end(), a.begin());
-    ldl_ma27bd(&N, &NZ, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt,
-               iw1.data(), icntl, cntl, info);
+    const int status = k.analyse_and_factor();
     if (m - 1 > 4) {  // the first dual row is independent, the other m - 1 are dependent
-      EXPECT_EQ(info[0], 3) << "m = " << m;
+      EXPECT_EQ(status, 3) << "m = " << m;
       continue;
     }
-    ASSERT_EQ(info[0], 0) << "m = " << m;
-    EXPECT_EQ(info[14], m) << "m = " << m;
-    std::vector<double> x0(n), b(n, 0.0), x, w(maxfrt);
+    ASSERT_EQ(status, 0) << "m = " << m;
+    EXPECT_EQ(k.info[14], m) << "m = " << m;
+    std::vector<double> x0(n), b(n, 0.0);
     for (int i = 0; i < n; ++i) x0[i] = 1.0 + i;
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) b[i] += K[i][j] * x0[j];
-    x = b;
-    ldl_ma27cd(&N, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, x.data(), iw1.data(), &nsteps, icntl, cntl);
-    for (int i = 0; i < n; ++i) {
-      double r = -b[i];
-      for (int j = 0; j < n; ++j) r += K[i][j] * x[j];
-      EXPECT_NEAR(r, 0.0, 1e-12) << "m = " << m << ", row " << i;
-    }
+      for (int j = 0; j < n; ++j) b[i] += k.K[i][j] * x0[j];
+    const std::vector<double> x = k.solve(b);
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(k.residual(i, x, b[i]), 0.0, 1e-12) << "m = " << m << ", row " << i;
   }
 }
 
