@@ -15,7 +15,19 @@ option(EVGRID_BUILD_TESTS "Build the test suite" ON)
 option(EVGRID_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(EVGRID_WERROR "Treat warnings as errors" OFF)
 
+# The installed layout is fixed by the evgrid command, which looks for its plugins and data
+# relative to itself (../lib/evgrid/plugins, ../share/evgrid): lib, also for the prefix /usr.
+set(CMAKE_INSTALL_LIBDIR lib CACHE PATH "Object code libraries (lib: where evgrid looks for its plugins)")
 include(GNUInstallDirs)
+if(NOT CMAKE_INSTALL_LIBDIR STREQUAL "lib" OR NOT CMAKE_INSTALL_DATADIR STREQUAL "share")
+  message(WARNING "evgrid: CMAKE_INSTALL_LIBDIR='${CMAKE_INSTALL_LIBDIR}', CMAKE_INSTALL_DATADIR="
+                  "'${CMAKE_INSTALL_DATADIR}': the installed evgrid looks for <prefix>/lib/evgrid/plugins "
+                  "and <prefix>/share/evgrid, and will not find its plugins or data elsewhere")
+endif()
+# Installed programs find libevgrid.so in ../lib; plugins set their own run path
+# (evgrid_add_plugin: $ORIGIN/../..).
+file(RELATIVE_PATH _evgrid_bin_to_lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${_evgrid_bin_to_lib}")
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(EvgridDeps)
 include(EvgridPlugin)
@@ -48,6 +60,7 @@ get_property(_evgrid_plugins GLOBAL PROPERTY EVGRID_PLUGIN_TARGETS)
 if(_evgrid_plugins)
   add_dependencies(evgrid_cli ${_evgrid_plugins})
 endif()
+include(EvgridInstall)
 if(EVGRID_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
