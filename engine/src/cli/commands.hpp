@@ -11,6 +11,7 @@ void register_validate_command(CLI::App& app);
 void register_plugins_command(CLI::App& app);
 void register_synth_command(CLI::App& app);
 void register_plan_command(CLI::App& app);
+void register_new_command(CLI::App& app);
 
 /// Prints "evgrid: <message>" to stderr and throws CLI::RuntimeError(code).
 [[noreturn]] void fail(const std::string& message, int code = 1);

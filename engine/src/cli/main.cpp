@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   evgrid::cli::register_plan_command(app);
   evgrid::cli::register_loadflow_command(app);
   evgrid::cli::register_sensitivities_command(app);
+  evgrid::cli::register_new_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
