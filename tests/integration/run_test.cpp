@@ -383,3 +383,46 @@ TEST(Run, GridLoadsFollowTheirLoadShapes) {
   // a constant load would have given 480 kWh
   EXPECT_GT(std::abs(got - 480.0), 10.0);
 }
+
+namespace {
+
+/// A battery of another plugin (acme_storage, role Storage) beside the office load, rt_mpc (Clp)
+/// tracking a constant plan on the copper plate.
+std::string acme_scenario() {
+  return "start = 2023-05-15T00:00:00+02:00\n"
+         "plugin_path = [\"" + std::string(EVGRID_TEST_PLUGIN_DIR) + "\"]\n"
+         "[traces.office]\nfile = \"" + (kSrc / "traces/default/office_load.csv").string() + "\"\n"
+         "[devices.office]\nplugin = \"load\"\ntrace = \"office\"\n"
+         "[devices.store]\nplugin = \"acme_storage\"\nrating_kva = 40\nenergy_kwh = 200\n"
+         "[forecasters.office_fc]\nplugin = \"persistence\"\ndevice = \"office\"\n"
+         "[planner]\nplugin = \"constant_plan\"\np_kw = 12\n"
+         "[controller]\nplugin = \"rt_mpc\"\nbackend = \"clp\"\n";
+}
+
+}  // namespace
+
+TEST(Run, ABatteryPluginOfAnotherNameIsCountedAndControlledByItsRole) {
+  fs::path out = temp_dir("acme");
+  fs::path f = write_scenario("acme", acme_scenario());
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  evgrid::Scenario sc = evgrid::load_scenario(f, o);
+  ASSERT_EQ(sc.devices[1].ref.library->file().filename(), "libacme_storage.so");
+  evgrid::Simulation sim(sc);
+  sim.run();
+  nlohmann::json m = metrics(out);
+  ASSERT_EQ(m["status"], "finished");
+  const auto& c = m["controller"];
+  // Counted as a battery: the SoC range and the throughput of the "bess" metrics are its own.
+  ASSERT_TRUE(c["bess"]["soc_min"].is_number()) << c["bess"].dump();
+  EXPECT_LT(c["bess"]["soc_min"].get<double>(), 0.5);
+  EXPECT_GT(c["bess"]["throughput_kwh"].get<double>(), 10.0);
+  // Controlled: rt_mpc sends it setpoints, and they track the plan far better than no control.
+  EXPECT_GT(c["solver"]["solves"].get<double>(), 2000);
+  EXPECT_EQ(c["solver"]["failures"], 0);
+  const double rmse = c["tracking"]["rmse_kw"], rmse_nc = m["no_control"]["tracking"]["rmse_kw"];
+  EXPECT_LT(rmse, 0.2 * rmse_nc) << rmse << " vs " << rmse_nc;
+  EXPECT_EQ(m["no_control"]["bess"]["throughput_kwh"].get<double>(), 0.0);
+  // Its channel is recorded, by name.
+  EXPECT_NE(slurp(out / "timeseries.csv").find(",store.soc"), std::string::npos);
+}

@@ -1,8 +1,13 @@
 /* evgrid/plugin.h — the plain C boundary between the evgrid host and a plugin shared library.
  *
  * Every plugin library exports exactly one symbol, EVGRID_PLUGIN_ENTRY_SYMBOL
- * ("evgrid_plugin_entry_v1"), a function returning a pointer to a static EvgridPluginDescriptor.
- * The host checks, before it touches anything else:
+ * ("evgrid_plugin_entry_v3": the name carries the API version), a function returning a pointer to
+ * a static EvgridPluginDescriptor. The host recognises a plugin library by that entry point, not
+ * by its file name: it reads the dynamic symbol table of every shared library (*.so) in a plugin
+ * folder without loading it, loads those that export an "evgrid_plugin_entry_v<N>" symbol, and
+ * names every other file it skipped and why (`evgrid plugins`). A library exporting the entry
+ * point of another API version is reported as built for that version. The host then checks,
+ * before it touches anything else:
  *   - api_version == EVGRID_PLUGIN_API_VERSION (the host refuses any other version), and
  *   - struct_size >= sizeof(EvgridPluginDescriptor) and param_spec_size ==
  *     sizeof(EvgridParamSpec) (a library built against another layout is refused).
@@ -25,8 +30,17 @@ extern "C" {
 #endif
 
 /* Version of the plugin API described here and in evgrid/sdk.hpp. */
-#define EVGRID_PLUGIN_API_VERSION 2u  /* 2: PlannerInput::status, PlannerInput::events */
-#define EVGRID_PLUGIN_ENTRY_SYMBOL "evgrid_plugin_entry_v1"
+/* 2: PlannerInput::status, PlannerInput::events.
+ * 3: device roles (descriptor device_role, DeviceDescription::role and ::plugin), optional device
+ *    capabilities as opt-in interfaces (evgrid::IChannels, IPreview, ISessionLog), the entry
+ *    symbol named after the version. */
+#define EVGRID_PLUGIN_API_VERSION 3u
+#define EVGRID_PLUGIN_ENTRY_FN evgrid_plugin_entry_v3
+#define EVGRID_PLUGIN_STR2_(x) #x
+#define EVGRID_PLUGIN_STR_(x) EVGRID_PLUGIN_STR2_(x)
+#define EVGRID_PLUGIN_ENTRY_SYMBOL EVGRID_PLUGIN_STR_(EVGRID_PLUGIN_ENTRY_FN)
+/* Every API version's entry symbol starts with this; the digits after it are the version. */
+#define EVGRID_PLUGIN_ENTRY_PREFIX "evgrid_plugin_entry_v"
 
 #if defined(__GNUC__)
 #define EVGRID_EXPORT __attribute__((visibility("default")))
@@ -41,6 +55,18 @@ typedef enum EvgridPluginKind {
   EVGRID_KIND_PLANNER = 4,
   EVGRID_KIND_ESTIMATOR = 5
 } EvgridPluginKind;
+
+/* What a device is (evgrid::DeviceRole in evgrid/types.hpp has the same values). Devices must
+ * declare one; the other kinds have EVGRID_ROLE_NONE. */
+typedef enum EvgridDeviceRole {
+  EVGRID_ROLE_NONE = 0,
+  EVGRID_ROLE_STORAGE = 1,
+  EVGRID_ROLE_EV_CHARGING = 2,
+  EVGRID_ROLE_GENERATION = 3,
+  EVGRID_ROLE_LOAD = 4,
+  EVGRID_ROLE_FLEXIBLE_LOAD = 5,
+  EVGRID_ROLE_OTHER = 6
+} EvgridDeviceRole;
 
 typedef enum EvgridParamType {
   EVGRID_PARAM_DOUBLE = 1,       /* a number (TOML integer or float) */
@@ -90,6 +116,7 @@ typedef struct EvgridPluginDescriptor {
   int (*create)(const void* params, void** out, char* err, size_t errlen);
   /* Destroys an instance made by create(). */
   void (*destroy)(void* instance);
+  uint32_t device_role; /* EvgridDeviceRole: one of STORAGE..OTHER for devices, NONE otherwise */
 } EvgridPluginDescriptor;
 
 typedef const EvgridPluginDescriptor* (*EvgridPluginEntryFn)(void);

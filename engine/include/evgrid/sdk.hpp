@@ -28,6 +28,7 @@
 #include <span>
 #include <type_traits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "evgrid/errors.hpp"
@@ -66,26 +67,72 @@ struct RunInfo {
 // ---------------------------------------------------------------------------------------------
 // Devices
 
+/// Optional device capabilities. A device opts in to one by deriving from its interface through
+/// `evgrid::DeviceWith<...>` (below); the host asks for it with `evgrid::capability<I>(device)`,
+/// which needs no RTTI across the plugin boundary. A device without a capability simply lacks it:
+/// the host records no extra columns, the `oracle` forecaster refuses it, it has no EV sessions.
+enum class Capability : std::uint32_t { Channels = 1, Preview = 2, SessionLog = 3 };
+
+/// Capability: extra columns of timeseries.csv ("soc", "plug1.p_kw", ...).
+class IChannels {
+ public:
+  static constexpr Capability id = Capability::Channels;
+  /// Names of the device's extra columns, without the "<device>." prefix. p_kw and q_kvar of the
+  /// whole device are always recorded by the host. Called once after init().
+  virtual std::vector<std::string> channels() const = 0;
+  /// Values of channels(), same order, at the end of the last step().
+  virtual void channel_values(std::span<double> out) const = 0;
+
+ protected:
+  ~IChannels() = default;
+};
+
+/// Capability: perfect foresight, for the `oracle` forecaster (an upper bound on forecast
+/// quality, never information a real controller has).
+class IPreview {
+ public:
+  static constexpr Capability id = Capability::Preview;
+  /// Fills p_kw[i], q_kvar[i] with the power the device would have over
+  /// [t0 + i dt, t0 + (i+1) dt) without setpoints and at 1 pu, without changing its state.
+  /// Returns false if it cannot tell now (its future depends on control or state).
+  virtual bool preview(double t0, double dt, std::span<double> p_kw, std::span<double> q_kvar) const = 0;
+
+ protected:
+  ~IPreview() = default;
+};
+
+/// Capability: EV sessions (charging stations), for sessions.csv and the "ev" metrics.
+class ISessionLog {
+ public:
+  static constexpr Capability id = Capability::SessionLog;
+  /// One record per EV session, read once at the end of the run (sessions still connected then
+  /// are included with their state at the end).
+  virtual std::vector<SessionRecord> session_records() const = 0;
+
+ protected:
+  ~ISessionLog() = default;
+};
+
 /// A device at a grid bus: a load, a PV plant, a battery, a charging station.
 /// Life cycle: constructed from its parameters; init(); then, every control step, status() is
 /// read, apply() receives the clipped setpoints, and step() advances the physics over each
 /// physics step of the control step.
+///
+/// A device plugin class also declares what it is, which the EVGRID_PLUGIN macro puts in the
+/// plugin descriptor:
+///     static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::Storage;
+/// Optional capabilities (IChannels, IPreview, ISessionLog) are added by deriving from
+/// `evgrid::DeviceWith<evgrid::IChannels, ...>` instead of `evgrid::Device`.
 class Device {
  public:
   virtual ~Device() = default;
 
-  /// Called once before the run. `self` is the instance's name, bus and phases from the scenario.
+  /// Called once before the run. `self` is the instance's name, role, bus and phases.
   virtual void init(const RunInfo& run, const DeviceDescription& self) { (void)run; (void)self; }
 
-  /// Names of the device's extra columns in timeseries.csv, without the "<device>." prefix
-  /// ("soc", "plug1.p_kw", ...). p_kw and q_kvar of the whole device are always recorded by the
-  /// host; a device with a state of charge lists "soc". Called once after init().
-  virtual std::vector<std::string> channels() const { return {}; }
-
-  /// Values of channels(), same order, at the end of the last step().
-  virtual void channel_values(std::span<double> out) const { (void)out; }
-
-  /// One entry per control point (at least one), with its admissible ranges at time t_s.
+  /// One entry per control point (at least one), with its admissible ranges at time t_s: what the
+  /// device declares (a station's or a BMS's report), the only device information a controller
+  /// gets.
   virtual std::vector<PointStatus> status(double t_s) const = 0;
 
   /// Receives the setpoints for the next control step, one per control point, already checked
@@ -96,19 +143,36 @@ class Device {
   /// that interval (load convention). `v` is the voltage at its bus from the last load flow.
   virtual PhasePower step(double t_s, double dt_s, const PortVoltage& v) = 0;
 
-  /// Perfect foresight, for the `oracle` forecaster: fills p_kw[i], q_kvar[i] with the power the
-  /// device would have over [t0 + i dt, t0 + (i+1) dt) without setpoints and at 1 pu, without
-  /// changing its state. Returns false (the default) for devices that cannot tell (their future
-  /// depends on control or state).
-  virtual bool preview(double t0, double dt, std::span<double> p_kw, std::span<double> q_kvar) const {
-    (void)t0; (void)dt; (void)p_kw; (void)q_kvar;
-    return false;
-  }
-
-  /// Charging stations: one record per EV session, read once at the end of the run (sessions
-  /// still connected then are included with their state at the end).
-  virtual std::vector<SessionRecord> session_records() const { return {}; }
+  /// The capability `c` of this device (a pointer to its interface), or nullptr. Implemented by
+  /// DeviceWith; use evgrid::capability<I>(device) rather than calling this.
+  virtual const void* capability(Capability c) const { (void)c; return nullptr; }
 };
+
+/// Base class of a device with optional capabilities, e.g.
+///     class Bess : public evgrid::DeviceWith<evgrid::IChannels> { ... };
+template <class... Caps>
+class DeviceWith : public Device, public Caps... {
+ public:
+  const void* capability(Capability c) const override {
+    const void* found = nullptr;
+    (void)((c == Caps::id ? (found = static_cast<const Caps*>(this), true) : false) || ...);
+    return found;
+  }
+};
+
+/// The capability interface I of a device, or nullptr if it does not have it.
+template <class I>
+const I* capability(const Device& d) {
+  return static_cast<const I*>(d.capability(I::id));
+}
+
+/// Indices (scenario order) of the devices with role `r`.
+inline std::vector<std::size_t> devices_with_role(std::span<const DeviceDescription> devices, DeviceRole r) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < devices.size(); ++i)
+    if (devices[i].role == r) out.push_back(i);
+  return out;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Dispatch planners
@@ -171,7 +235,9 @@ struct ForecastRequest {
   int steps = 10;                ///< number of values wanted
   const Measurements* measured = nullptr;  ///< the latest measurements
   int device_index = -1;         ///< which device (scenario order) this forecaster targets
-  const Device* device = nullptr;  ///< that device (for Device::preview: perfect foresight)
+  /// That device, for perfect foresight only (evgrid::capability<IPreview>): the `oracle`
+  /// forecaster. A forecaster that models a real one never reads it.
+  const Device* device = nullptr;
 };
 
 /// The target device's latest measured power (sum over its control points), for persistence.
@@ -311,6 +377,18 @@ void destroy(void* p) {
   delete static_cast<Base*>(p);
 }
 
+template <class T, int Kind>
+constexpr std::uint32_t role_of() {
+  if constexpr (Kind == EVGRID_KIND_DEVICE) {
+    static_assert(requires { T::role; },
+                  "a device plugin class declares its role: "
+                  "static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::...;");
+    return static_cast<std::uint32_t>(T::role);
+  } else {
+    return EVGRID_ROLE_NONE;
+  }
+}
+
 template <int Kind> struct KindBase;
 template <> struct KindBase<EVGRID_KIND_DEVICE> { using type = Device; };
 template <> struct KindBase<EVGRID_KIND_FORECASTER> { using type = Forecaster; };
@@ -328,9 +406,12 @@ template <> struct KindBase<EVGRID_KIND_ESTIMATOR> { using type = Estimator; };
 #define EVGRID_KIND_estimator EVGRID_KIND_ESTIMATOR
 
 /// EVGRID_PLUGIN(Class, kind, "name", "version", "summary"): exports Class as the library's one
-/// plugin. kind is one of device, forecaster, controller, planner, estimator.
+/// plugin. kind is one of device, forecaster, controller, planner, estimator. A device class
+/// declares `static constexpr evgrid::DeviceRole role`. The function it defines is named after
+/// the API version (evgrid_plugin_entry_v3): a check at the bottom of this file keeps the two in
+/// step.
 #define EVGRID_PLUGIN(Class, kind, name_, version_, summary_)                                   \
-  extern "C" EVGRID_EXPORT const EvgridPluginDescriptor* evgrid_plugin_entry_v1(void) {         \
+  extern "C" EVGRID_EXPORT const EvgridPluginDescriptor* EVGRID_PLUGIN_ENTRY_FN(void) {          \
     using Base_ = ::evgrid::sdk_detail::KindBase<EVGRID_KIND_##kind>::type;                     \
     static_assert(std::is_base_of_v<Base_, Class>,                                              \
                   #Class " must derive from the SDK base class of kind " #kind);                \
@@ -347,6 +428,13 @@ template <> struct KindBase<EVGRID_KIND_ESTIMATOR> { using type = Estimator; };
         static_cast<uint32_t>(table_.c_specs.size()),                                           \
         static_cast<uint32_t>(sizeof(EvgridParamSpec)),                                         \
         &::evgrid::sdk_detail::create<Base_, Class>,                                            \
-        &::evgrid::sdk_detail::destroy<Base_>};                                                 \
+        &::evgrid::sdk_detail::destroy<Base_>,                                                  \
+        ::evgrid::sdk_detail::role_of<Class, EVGRID_KIND_##kind>()};                            \
     return &d_;                                                                                 \
   }
+
+// The entry symbol's name carries the API version: keep EVGRID_PLUGIN_ENTRY_FN and
+// EVGRID_PLUGIN_API_VERSION (evgrid/plugin.h) in step.
+static_assert(EVGRID_PLUGIN_API_VERSION == 3u &&
+                  std::string_view(EVGRID_PLUGIN_ENTRY_SYMBOL) == std::string_view("evgrid_plugin_entry_v3"),
+              "EVGRID_PLUGIN_API_VERSION and EVGRID_PLUGIN_ENTRY_FN disagree");

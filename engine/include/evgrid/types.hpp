@@ -56,6 +56,8 @@ struct PointStatus {
   double q_min_kvar = 0.0;
   double q_max_kvar = 0.0;
   double s_max_kva = kInf;        ///< converter apparent-power rating (P-Q circle), inf = none
+  double p_rated_kw = kNaN;       ///< active-power rating, both directions (p_min/p_max above are
+                                  ///< what is admissible now); NaN: not declared
   double soc = kNaN;              ///< state of charge, fraction
   double soc_min = kNaN;          ///< SoC window (BESS)
   double soc_max = kNaN;
@@ -83,10 +85,41 @@ struct Forecast {
   std::vector<double> q_kvar;
 };
 
+/// What a device is to the grid and to a controller, declared by the device plugin (its class's
+/// `static constexpr evgrid::DeviceRole role`, carried in the plugin descriptor). The engine, the
+/// metrics, the planners and the controllers select devices by role, never by plugin name: a
+/// battery plugin of any name is a Storage device, counted in the "bess" metrics and controlled
+/// by rt_mpc as a battery.
+enum class DeviceRole : std::uint32_t {
+  Storage = 1,       ///< stationary battery: one control point with SoC, SoC window, capacity,
+                     ///< efficiencies; charges (p > 0) and discharges (p < 0)
+  EvCharging = 2,    ///< charging station: one control point per plug, EV sessions with SoC,
+                     ///< target and declared departure; p >= 0 (no V2G unless p_min_kw < 0)
+  Generation = 3,    ///< PV, wind, a generator: power <= 0 (load convention); may be curtailable
+  Load = 4,          ///< inflexible demand, e.g. an office building: power follows its trace
+  FlexibleLoad = 5,  ///< controllable demand (heat pump, boiler, flexible process)
+  Other = 6          ///< anything else (the engine only records its power)
+};
+
+/// "storage", "ev_charging", "generation", "load", "flexible_load", "other" (the names used in
+/// scenario files, `evgrid plugins` and the LCM messages); "" for a value outside the enum.
+inline const char* role_name(DeviceRole r) {
+  switch (r) {
+    case DeviceRole::Storage: return "storage";
+    case DeviceRole::EvCharging: return "ev_charging";
+    case DeviceRole::Generation: return "generation";
+    case DeviceRole::Load: return "load";
+    case DeviceRole::FlexibleLoad: return "flexible_load";
+    case DeviceRole::Other: return "other";
+  }
+  return "";
+}
+
 /// Static description of a device instance, as the controller sees it.
 struct DeviceDescription {
   std::string name;               ///< scenario name, e.g. "bess1"
-  std::string type;               ///< the device plugin, e.g. "bess", "evcs", "load"
+  DeviceRole role = DeviceRole::Other;  ///< what it is: select devices by this, never by plugin
+  std::string plugin;             ///< the device plugin's name, e.g. "bess" (for display only)
   std::string bus;                ///< grid bus ("" on the copper plate)
   std::string phases;             ///< "abc", "a", ...
 };

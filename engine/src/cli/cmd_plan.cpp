@@ -76,22 +76,28 @@ class PeriodMeans final : public RunObserver {
   std::vector<std::vector<std::pair<double, int>>> member_;
 };
 
-/// The scenario's `bess` devices as batteries for the offset.
+/// The scenario's storage devices (role Storage, whatever their plugin) as batteries for the
+/// offset: each is created from its parameters and asked for its status at the run's start.
 std::vector<plan::Battery> scenario_batteries(const Scenario& sc) {
   std::vector<plan::Battery> out;
+  RunInfo run;
+  run.start_s = sc.start_s;
+  run.utc_offset_min = sc.utc_offset_min;
+  run.days = sc.days;
+  run.dt_phys_s = sc.dt_phys_s;
+  run.dt_ctrl_s = sc.dt_ctrl_s;
+  run.dispatch_period_s = sc.dispatch_period_s;
   for (const DeviceSpec& d : sc.devices) {
-    if (d.ref.library->name() != "bess") continue;
-    const ParamSet& ps = d.ref.params;
-    plan::Battery b;
-    b.name = d.name;
-    b.capacity_kwh = ps.number("capacity_kwh");
-    b.p_max_kw = ps.number("p_max_kw") > 0 ? ps.number("p_max_kw") : ps.number("s_max_kva");
-    b.soc_min = ps.number("soc_min");
-    b.soc_max = ps.number("soc_max");
-    b.soc_init = ps.number("soc_init");
-    b.eta_charge = ps.number("eta_charge");
-    b.eta_discharge = ps.number("eta_discharge");
-    out.push_back(b);
+    if (d.ref.library->role() != DeviceRole::Storage) continue;
+    auto dev = PluginHost::create<Device>(d.ref.library, d.ref.params);
+    dev->init(run, DeviceDescription{d.name, DeviceRole::Storage, d.ref.library->name(), d.bus, d.phases});
+    for (const PointStatus& st : dev->status(sc.start_s)) {
+      try {
+        out.push_back(plan::battery_from_status(d.name, st));
+      } catch (const std::invalid_argument& e) {
+        fail(sc.file.string() + ": [devices." + d.name + "]: " + e.what(), 2);
+      }
+    }
   }
   return out;
 }
@@ -174,9 +180,9 @@ void register_plan_command(CLI::App& app) {
       if (*soc_target >= 0.0 && *soc_target > 1.0) fail("--soc-target: expected a SoC fraction in [0, 1]", 2);
       batteries = scenario_batteries(sc);
       if (batteries.empty())
-        fail(sc.file.string() + ": --offset robust needs the batteries: expected at least one device with plugin = "
-             "\"bess\" (its capacity_kwh, s_max_kva/p_max_kw, soc_min, soc_max, soc_init, eta_charge, eta_discharge "
-             "are used; the uncontrolled forecast run leaves it idle)", 2);
+        fail(sc.file.string() + ": --offset robust needs the batteries: expected at least one device of role "
+             "storage (e.g. plugin = \"bess\"; its declared capacity, SoC window, initial SoC, efficiencies and "
+             "power rating are used; the uncontrolled forecast run leaves it idle)", 2);
     } else if (*soc_target >= 0.0 || *quantile_s != "0" || *lossless || *envelope) {
       fail("--soc-target, --quantile, --lossless and --envelope: only with --offset robust", 2);
     }

@@ -1,12 +1,16 @@
 #include "evgrid/engine/plugin_host.hpp"
 
 #include <dlfcn.h>
+#include <elf.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <set>
 #include <sstream>
 
 namespace evgrid {
@@ -36,7 +40,83 @@ PluginLibrary::~PluginLibrary() {
   if (handle_ != nullptr) dlclose(handle_);
 }
 
+namespace {
+
+/// The names of the dynamic symbols of an ELF shared library that start with `prefix`, read
+/// from its .dynsym section without loading it (no code of the file runs). Empty with `why`
+/// set when the file is not a 64-bit ELF shared object of this machine.
+std::vector<std::string> dynamic_symbols(const fs::path& file, const std::string& prefix, std::string& why) {
+  std::vector<std::string> out;
+  std::ifstream f(file, std::ios::binary);
+  if (!f) {
+    why = "cannot be read";
+    return out;
+  }
+  auto read_at = [&](std::uint64_t off, void* buf, std::size_t n) {
+    f.seekg(static_cast<std::streamoff>(off));
+    f.read(static_cast<char*>(buf), static_cast<std::streamsize>(n));
+    return static_cast<bool>(f);
+  };
+  Elf64_Ehdr eh{};
+  if (!read_at(0, &eh, sizeof eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0) {
+    why = "not an ELF file";
+    return out;
+  }
+  if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_type != ET_DYN || eh.e_shentsize != sizeof(Elf64_Shdr)) {
+    why = "not a 64-bit ELF shared library";
+    return out;
+  }
+  std::vector<Elf64_Shdr> sh(eh.e_shnum);
+  if (eh.e_shnum == 0 || !read_at(eh.e_shoff, sh.data(), sh.size() * sizeof(Elf64_Shdr))) {
+    why = "an ELF file without readable section headers";
+    return out;
+  }
+  for (const Elf64_Shdr& s : sh) {
+    if (s.sh_type != SHT_DYNSYM || s.sh_link >= sh.size() || s.sh_entsize != sizeof(Elf64_Sym)) continue;
+    const Elf64_Shdr& strtab = sh[s.sh_link];
+    std::vector<char> strings(strtab.sh_size + 1, '\0');
+    std::vector<Elf64_Sym> syms(s.sh_size / sizeof(Elf64_Sym));
+    if (!read_at(strtab.sh_offset, strings.data(), strtab.sh_size) ||
+        !read_at(s.sh_offset, syms.data(), syms.size() * sizeof(Elf64_Sym))) {
+      why = "an ELF file with a truncated symbol table";
+      return {};
+    }
+    for (const Elf64_Sym& sym : syms) {
+      if (sym.st_name >= strtab.sh_size || sym.st_shndx == SHN_UNDEF) continue;
+      const char* name = strings.data() + sym.st_name;
+      if (std::strncmp(name, prefix.c_str(), prefix.size()) == 0) out.emplace_back(name);
+    }
+  }
+  return out;
+}
+
+/// Why `file` is not a plugin of this API version, from its symbols alone; "" if it exports the
+/// current entry point.
+std::string entry_point_problem(const fs::path& file) {
+  std::string why;
+  const std::vector<std::string> entries = dynamic_symbols(file, EVGRID_PLUGIN_ENTRY_PREFIX, why);
+  if (!why.empty()) return "not an evgrid plugin: " + why;
+  if (std::find(entries.begin(), entries.end(), EVGRID_PLUGIN_ENTRY_SYMBOL) != entries.end()) return "";
+  if (entries.empty()) {
+    return std::string("not an evgrid plugin: it exports no symbol '") + EVGRID_PLUGIN_ENTRY_SYMBOL +
+           "' (nor an entry point of another plugin API version, " + EVGRID_PLUGIN_ENTRY_PREFIX + "<N>)";
+  }
+  const std::string version = entries.front().substr(std::strlen(EVGRID_PLUGIN_ENTRY_PREFIX));
+  return "plugin built for plugin API version " + version + " (it exports " + entries.front() +
+         "); this evgrid expects version " + std::to_string(EVGRID_PLUGIN_API_VERSION) +
+         " (rebuild the plugin against this evgrid's SDK)";
+}
+
+bool looks_like_shared_library(const fs::path& p) {
+  const std::string fn = p.filename().string();
+  return p.extension() == ".so" || fn.find(".so.") != std::string::npos;
+}
+
+}  // namespace
+
 std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& file) {
+  const std::string problem = entry_point_problem(file);
+  if (!problem.empty()) throw PluginError(file.string() + ": " + problem);
   std::shared_ptr<PluginLibrary> lib(new PluginLibrary());
   lib->file_ = file;
   lib->handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -75,6 +155,15 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& file) {
       d->create == nullptr || d->destroy == nullptr || (d->n_params > 0 && d->params == nullptr)) {
     throw PluginError(file.string() + ": incomplete plugin descriptor (a name, version, summary, "
                                       "create or destroy is missing)");
+  }
+  const bool device = d->kind == EVGRID_KIND_DEVICE;
+  if (device && (d->device_role < EVGRID_ROLE_STORAGE || d->device_role > EVGRID_ROLE_OTHER)) {
+    throw PluginError(file.string() + ": device plugin '" + d->name + "' declares role " +
+                      std::to_string(d->device_role) + "; expected one of 1 (storage) .. 6 (other)");
+  }
+  if (!device && d->device_role != EVGRID_ROLE_NONE) {
+    throw PluginError(file.string() + ": plugin '" + d->name + "' is not a device but declares device role " +
+                      std::to_string(d->device_role));
   }
   lib->desc_ = d;
   lib->kind_ = static_cast<PluginKind>(d->kind - 1);
@@ -119,19 +208,34 @@ fs::path PluginHost::install_dir() {
   return (exe.parent_path() / ".." / "lib" / "evgrid" / "plugins").lexically_normal();
 }
 
-PluginHost::PluginHost(std::vector<fs::path> extra_dirs) : dirs_(std::move(extra_dirs)) {
+PluginHost::PluginHost(std::vector<fs::path> extra_dirs) {
+  std::set<fs::path> seen;
+  auto add = [&](const fs::path& d, const std::string& from, bool required) {
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) {
+      if (!required) return;
+      throw PluginError("plugin folder " + d.string() + " (" + from +
+                        ") does not exist; expected a directory of plugin libraries");
+    }
+    fs::path canon = fs::weakly_canonical(d, ec);
+    if (ec) canon = d;
+    if (seen.insert(canon).second) dirs_.push_back(d);
+  };
+  for (const fs::path& d : extra_dirs) add(d, "plugin path", true);
   if (const char* env = std::getenv("EVGRID_PLUGIN_PATH")) {
     std::string s = env;
     std::size_t start = 0;
     while (start <= s.size()) {
       std::size_t end = s.find(':', start);
       if (end == std::string::npos) end = s.size();
-      if (end > start) dirs_.emplace_back(s.substr(start, end - start));
+      if (end > start) add(s.substr(start, end - start), "in EVGRID_PLUGIN_PATH", true);
       start = end + 1;
     }
   }
+  // The install folder is absent when libevgrid is used from a program outside the evgrid
+  // layout (a test, another tool): then it is not searched.
   fs::path inst = install_dir();
-  if (!inst.empty()) dirs_.push_back(inst);
+  if (!inst.empty()) add(inst, "the install folder", false);
 }
 
 void PluginHost::scan() {
@@ -139,20 +243,29 @@ void PluginHost::scan() {
   scanned_ = true;
   for (const fs::path& dir : dirs_) {
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) continue;
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
-      const std::string fn = e.path().filename().string();
-      if (fn.rfind("evgrid_", 0) == 0 && e.path().extension() == ".so") files.push_back(e.path());
+      if (e.is_regular_file(ec) && looks_like_shared_library(e.path())) files.push_back(e.path());
     }
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) {
+      const std::string why = entry_point_problem(f);
+      if (why.rfind("not an evgrid plugin", 0) == 0) {
+        skipped_.push_back({f, why});
+        continue;
+      }
       try {
         auto lib = PluginLibrary::open(f);
-        bool shadowed = std::any_of(libs_.begin(), libs_.end(), [&](const auto& l) {
+        auto first = std::find_if(libs_.begin(), libs_.end(), [&](const auto& l) {
           return l->kind() == lib->kind() && l->name() == lib->name();
         });
-        if (!shadowed) libs_.push_back(std::move(lib));
+        if (first == libs_.end()) {
+          libs_.push_back(std::move(lib));
+        } else {
+          skipped_.push_back({f, std::string("shadowed: ") + kind_name(lib->kind()) + " plugin '" + lib->name() +
+                                     "' is already provided by " + (*first)->file().string() +
+                                     ", earlier on the search path"});
+        }
       } catch (const PluginError& e) {
         problems_.push_back({f, e.what()});
       }
@@ -173,6 +286,11 @@ std::vector<std::shared_ptr<PluginLibrary>> PluginHost::all() {
 const std::vector<PluginProblem>& PluginHost::problems() {
   scan();
   return problems_;
+}
+
+const std::vector<PluginProblem>& PluginHost::skipped() {
+  scan();
+  return skipped_;
 }
 
 std::vector<std::shared_ptr<PluginLibrary>> PluginHost::find_any(const std::string& name) {
@@ -200,6 +318,7 @@ std::shared_ptr<PluginLibrary> PluginHost::find(PluginKind kind, const std::stri
   msg << "; searched:";
   for (const fs::path& d : dirs_) msg << " " << d.string();
   for (const auto& p : problems_) msg << "; could not load " << p.file.string() << ": " << p.message;
+  for (const auto& p : skipped_) msg << "; skipped " << p.file.string() << ": " << p.message;
   throw PluginError(msg.str());
 }
 
@@ -219,7 +338,9 @@ void* PluginHost::create_raw(const PluginLibrary& lib, const ParamSet& params) {
 std::string describe_plugin(const PluginLibrary& lib) {
   std::ostringstream os;
   os << kind_name(lib.kind()) << " " << lib.name() << " " << lib.version() << "\n  "
-     << lib.summary() << "\n  file: " << lib.file().string() << "\n";
+     << lib.summary() << "\n";
+  if (lib.kind() == PluginKind::Device) os << "  role: " << role_name(lib.role()) << "\n";
+  os << "  file: " << lib.file().string() << "\n";
   if (lib.parameters().empty()) {
     os << "  parameters: none\n";
     return os.str();

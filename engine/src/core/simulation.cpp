@@ -175,13 +175,14 @@ void Simulation::Impl::setup() {
   };
 
   for (const DeviceSpec& d : sc.devices) {
-    descs.push_back({d.name, d.ref.library->name(), d.bus, d.phases});
+    descs.push_back({d.name, d.ref.library->role(), d.ref.library->name(), d.bus, d.phases});
   }
   for (std::size_t i = 0; i < sc.devices.size(); ++i) {
     const DeviceSpec& d = sc.devices[i];
     devices.push_back(PluginHost::create<Device>(d.ref.library, d.ref.params));
     devices.back()->init(with_seed(d.ref.table), descs[i]);
-    channels.push_back(devices.back()->channels());
+    const IChannels* ch = capability<IChannels>(*devices.back());
+    channels.push_back(ch ? ch->channels() : std::vector<std::string>{});
     channel_buf.emplace_back(channels.back().size(), 0.0);
   }
   for (const ForecasterSpec& f : sc.forecasters) {
@@ -335,7 +336,7 @@ void Simulation::Impl::control_step() {
   for (std::size_t i = 0; i < devices.size(); ++i) {
     meas.devices[i] = devices[i]->status(t);
     for (const PointStatus& s : meas.devices[i]) {
-      if (std::isnan(s.soc) || descs[i].type != "bess") continue;
+      if (std::isnan(s.soc) || descs[i].role != DeviceRole::Storage) continue;
       soc_lo[i] = std::isnan(soc_lo[i]) ? s.soc : std::min(soc_lo[i], s.soc);
       soc_hi[i] = std::isnan(soc_hi[i]) ? s.soc : std::max(soc_hi[i], s.soc);
     }
@@ -516,7 +517,7 @@ void Simulation::Impl::control_step() {
         row[c++] = last_power[i].p_total_kw();
         row[c++] = last_power[i].q_total_kvar();
         if (!channels[i].empty()) {
-          devices[i]->channel_values(channel_buf[i]);
+          capability<IChannels>(*devices[i])->channel_values(channel_buf[i]);
           for (double v : channel_buf[i]) row[c++] = v;
         }
       }
@@ -598,7 +599,7 @@ nlohmann::ordered_json Simulation::Impl::section() const {
   j["ev"] = {{"sessions", ev_sessions}, {"target_met", ev_met}, {"unmet_kwh", ev_unmet_kwh}};
   double smin = kNaN, smax = kNaN, thr = 0;
   for (std::size_t i = 0; i < descs.size(); ++i) {
-    if (descs[i].type != "bess") continue;
+    if (descs[i].role != DeviceRole::Storage) continue;
     smin = std::isnan(smin) ? soc_lo[i] : std::min(smin, soc_lo[i]);
     smax = std::isnan(smax) ? soc_hi[i] : std::max(smax, soc_hi[i]);
     thr += throughput[i];
@@ -656,8 +657,10 @@ nlohmann::ordered_json Simulation::Impl::metrics_json(const std::string& status,
 void Simulation::Impl::write_sessions() {
   std::vector<SessionRecord> all;
   for (const auto& d : devices) {
-    auto r = d->session_records();
-    all.insert(all.end(), r.begin(), r.end());
+    if (const ISessionLog* log = capability<ISessionLog>(*d)) {
+      auto r = log->session_records();
+      all.insert(all.end(), r.begin(), r.end());
+    }
   }
   ev_sessions = static_cast<std::int64_t>(all.size());
   ev_met = 0;
@@ -843,10 +846,10 @@ void Simulation::Impl::write_report(const std::string& metrics_text, const Impl*
   ReportPlot bess{"Batteries", "hours since start", "kW", {}, false};
   ReportPlot other{"PV and loads", "hours since start", "kW (load convention)", {}, false};
   for (std::size_t d = 0; d < descs.size() && d < rep_p.size(); ++d) {
-    const std::string& ty = descs[d].type;
-    ReportPlot& pl = ty == "evcs" ? ev : ty == "bess" ? bess : other;
+    const DeviceRole role = descs[d].role;
+    ReportPlot& pl = role == DeviceRole::EvCharging ? ev : role == DeviceRole::Storage ? bess : other;
     pl.series.push_back({descs[d].name, rep_t_h, rep_p[d]});
-    if (ty == "bess") soc.series.push_back({descs[d].name, rep_t_h, rep_soc[d]});
+    if (role == DeviceRole::Storage) soc.series.push_back({descs[d].name, rep_t_h, rep_soc[d]});
   }
   for (ReportPlot* p : {&bess, &soc, &ev, &other})
     if (!p->series.empty()) plots.push_back(*p);

@@ -25,6 +25,7 @@ evgrid_lcm::point_status_t to_lcm(const PointStatus& p) {
   m.q_min_kvar = p.q_min_kvar;
   m.q_max_kvar = p.q_max_kvar;
   m.s_max_kva = p.s_max_kva;
+  m.p_rated_kw = p.p_rated_kw;
   m.soc = p.soc;
   m.soc_min = p.soc_min;
   m.soc_max = p.soc_max;
@@ -49,6 +50,7 @@ PointStatus from_lcm(const evgrid_lcm::point_status_t& m) {
   p.q_min_kvar = m.q_min_kvar;
   p.q_max_kvar = m.q_max_kvar;
   p.s_max_kva = m.s_max_kva;
+  p.p_rated_kw = m.p_rated_kw;
   p.soc = m.soc;
   p.soc_min = m.soc_min;
   p.soc_max = m.soc_max;
@@ -189,7 +191,8 @@ evgrid_lcm::controller_input_t to_lcm(const ControllerInput& in, std::int64_t ru
   for (std::size_t d = 0; d < in.devices.size(); ++d) {
     const DeviceDescription& dd = in.devices[d];
     m.devices[d].name = dd.name;
-    m.devices[d].type = dd.type;
+    m.devices[d].role = role_name(dd.role);
+    m.devices[d].plugin = dd.plugin;
     m.devices[d].bus = dd.bus;
     m.devices[d].phases = dd.phases;
     static const std::vector<PointStatus> none;

@@ -81,7 +81,8 @@ void LcmRecorder::on_start(const RunStart& s) {
   for (const DeviceDescription& d : devices_) {
     evgrid_lcm::device_info_t di;
     di.name = d.name;
-    di.type = d.type;
+    di.role = role_name(d.role);
+    di.plugin = d.plugin;
     di.bus = d.bus;
     di.phases = d.phases;
     m.devices.push_back(di);

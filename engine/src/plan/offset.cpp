@@ -73,6 +73,27 @@ double coin(double v) { return std::isfinite(v) ? v : (v > 0 ? COIN_DBL_MAX : -C
 
 }  // namespace
 
+Battery battery_from_status(const std::string& name, const PointStatus& s) {
+  Battery b;
+  b.name = name;
+  b.capacity_kwh = s.energy_capacity_kwh;
+  b.p_max_kw = std::isfinite(s.p_rated_kw)  ? s.p_rated_kw
+               : std::isfinite(s.s_max_kva) ? s.s_max_kva
+                                            : std::max(std::fabs(s.p_min_kw), std::fabs(s.p_max_kw));
+  b.soc_min = s.soc_min;
+  b.soc_max = s.soc_max;
+  b.soc_init = s.soc;
+  b.eta_charge = std::isnan(s.charge_efficiency) ? 1.0 : s.charge_efficiency;
+  b.eta_discharge = std::isnan(s.discharge_efficiency) ? 1.0 : s.discharge_efficiency;
+  if (!(b.capacity_kwh > 0.0) || !std::isfinite(b.capacity_kwh) || std::isnan(b.soc_init) || std::isnan(b.soc_min) ||
+      std::isnan(b.soc_max) || !(b.p_max_kw > 0.0))
+    throw std::invalid_argument("battery '" + name +
+                                "' does not report its capacity, SoC window, SoC and power rating; expected a "
+                                "storage device whose status sets energy_capacity_kwh, soc, soc_min, soc_max and "
+                                "p_rated_kw or s_max_kva");
+  return b;
+}
+
 Battery aggregate(const std::vector<Battery>& batteries) {
   if (batteries.empty()) throw std::invalid_argument("no battery: at least one is needed for the offset");
   Battery a;

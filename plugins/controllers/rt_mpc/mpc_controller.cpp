@@ -151,7 +151,7 @@ void MpcController::fill_previous(const ControllerInput& in, ControllerOutput& o
       if (st.controllable_p) {
         sp.p_kw = st.connected ? std::clamp(prev.p_kw, st.p_min_kw, std::max(st.p_min_kw, st.p_max_kw)) : 0.0;
       }
-      if (dev.type == "evcs") {
+      if (dev.role == DeviceRole::EvCharging) {
         if (st.controllable_q) sp.q_kvar = 0.0;
       } else if (st.controllable_q) {
         double q = std::clamp(prev.q_kvar, st.q_min_kvar, std::max(st.q_min_kvar, st.q_max_kvar));

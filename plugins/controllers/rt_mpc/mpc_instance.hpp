@@ -108,8 +108,8 @@ struct InstanceOptions {
   bool control_bess = true;
   bool control_evcs = true;
 
-  bool controls_bess(const DeviceDescription& d) const { return control_bess && d.type == "bess"; }
-  bool controls_evcs(const DeviceDescription& d) const { return control_evcs && d.type == "evcs"; }
+  bool controls_bess(const DeviceDescription& d) const { return control_bess && d.role == DeviceRole::Storage; }
+  bool controls_evcs(const DeviceDescription& d) const { return control_evcs && d.role == DeviceRole::EvCharging; }
 };
 
 /// Notes from the translation, for the controller's events.

@@ -19,8 +19,9 @@
 
 namespace {
 
-class Bess final : public evgrid::Device {
+class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
  public:
+  static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::Storage;
   static std::vector<evgrid::ParamSpec> parameters() {
     namespace p = evgrid::param;
     return {
@@ -80,6 +81,7 @@ class Bess final : public evgrid::Device {
     s.q_min_kvar = -smax_;
     s.q_max_kvar = smax_;
     s.s_max_kva = smax_;
+    s.p_rated_kw = pmax_;
     s.soc = soc_;
     s.soc_min = soc_min_;
     s.soc_max = soc_max_;

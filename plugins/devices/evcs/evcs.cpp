@@ -44,8 +44,9 @@ struct Ev {
   std::string note;
 };
 
-class Evcs final : public evgrid::Device {
+class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISessionLog> {
  public:
+  static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::EvCharging;
   static std::vector<evgrid::ParamSpec> parameters() {
     namespace p = evgrid::param;
     return {

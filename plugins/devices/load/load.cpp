@@ -9,8 +9,9 @@ namespace {
 using evgrid::ParamSet;
 using evgrid::ParamSpec;
 
-class Load final : public evgrid::Device {
+class Load final : public evgrid::DeviceWith<evgrid::IPreview> {
  public:
+  static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::Load;
   static std::vector<ParamSpec> parameters() {
     namespace p = evgrid::param;
     return {

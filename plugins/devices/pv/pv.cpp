@@ -14,8 +14,9 @@ using evgrid::ParamSet;
 using evgrid::ParamSpec;
 namespace m = evgrid::models;
 
-class Pv final : public evgrid::Device {
+class Pv final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::IPreview> {
  public:
+  static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::Generation;
   static std::vector<ParamSpec> parameters() {
     namespace p = evgrid::param;
     std::vector<ParamSpec> s = {

@@ -1,7 +1,7 @@
 // Forecaster plugin `oracle`: perfect foresight. The forecast is the power the device will have
-// (Device::preview: its traces through its model, at 1 pu), for benchmarks of what a perfect
+// (the device's IPreview capability: its traces through its model, at 1 pu), for benchmarks of what a perfect
 // forecast is worth. Devices whose future depends on control or state (batteries, charging
-// stations) cannot be previewed: the first forecast then fails with a message naming them.
+// stations) have no IPreview: the first forecast then fails with a message naming them.
 #include <evgrid/sdk.hpp>
 
 namespace {
@@ -13,8 +13,9 @@ class Oracle final : public evgrid::Forecaster {
   void forecast(const evgrid::ForecastRequest& req, evgrid::Forecast& out) override {
     out.p_kw.assign(static_cast<std::size_t>(req.steps), 0.0);
     out.q_kvar.assign(static_cast<std::size_t>(req.steps), 0.0);
-    if (req.device == nullptr || !req.device->preview(req.t0_s, req.dt_s, out.p_kw, out.q_kvar)) {
-      throw evgrid::Error("oracle: device '" + target_.name + "' (plugin " + target_.type +
+    const evgrid::IPreview* pv = req.device ? evgrid::capability<evgrid::IPreview>(*req.device) : nullptr;
+    if (pv == nullptr || !pv->preview(req.t0_s, req.dt_s, out.p_kw, out.q_kvar)) {
+      throw evgrid::Error("oracle: device '" + target_.name + "' (plugin " + target_.plugin +
                           ") cannot be previewed: its power depends on control or state; "
                           "expected an uncontrollable device such as load or pv");
     }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -92,27 +93,17 @@ class RobustPlan final : public evgrid::Planner {
     // The batteries, as measured now.
     std::vector<evgrid::plan::Battery> batteries;
     for (std::size_t d = 0; d < in.devices.size() && d < in.status.size(); ++d) {
-      if (in.devices[d].type != "bess") continue;
+      if (in.devices[d].role != evgrid::DeviceRole::Storage) continue;
       for (const evgrid::PointStatus& s : in.status[d]) {
-        evgrid::plan::Battery b;
-        b.name = in.devices[d].name;
-        b.capacity_kwh = s.energy_capacity_kwh;
-        b.p_max_kw = std::isfinite(s.s_max_kva) ? s.s_max_kva : std::max(std::fabs(s.p_min_kw), std::fabs(s.p_max_kw));
-        b.soc_min = s.soc_min;
-        b.soc_max = s.soc_max;
-        b.soc_init = s.soc;
-        b.eta_charge = std::isnan(s.charge_efficiency) ? 1.0 : s.charge_efficiency;
-        b.eta_discharge = std::isnan(s.discharge_efficiency) ? 1.0 : s.discharge_efficiency;
-        if (!(b.capacity_kwh > 0.0) || !std::isfinite(b.capacity_kwh) || std::isnan(b.soc_init) || std::isnan(b.soc_min) ||
-            std::isnan(b.soc_max) || !(b.p_max_kw > 0.0))
-          throw evgrid::Error("robust_plan: " + day + ": battery '" + b.name +
-                              "' does not report its capacity, SoC window, SoC and power rating; expected a bess "
-                              "device");
-        batteries.push_back(b);
+        try {
+          batteries.push_back(evgrid::plan::battery_from_status(in.devices[d].name, s));
+        } catch (const std::invalid_argument& e) {
+          throw evgrid::Error("robust_plan: " + day + ": " + e.what());
+        }
       }
     }
     if (batteries.empty())
-      throw evgrid::Error("robust_plan: the scenario has no bess device; expected at least one battery to plan with");
+      throw evgrid::Error("robust_plan: the scenario has no storage device; expected at least one battery to plan with");
     const evgrid::plan::Battery agg = evgrid::plan::aggregate(batteries);
     if (first_soc_ < 0.0) first_soc_ = agg.soc_init;
     evgrid::plan::OffsetOptions o = options_;

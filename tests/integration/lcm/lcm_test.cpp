@@ -111,7 +111,7 @@ TEST(LcmBus, MemqRoundTripOfSetpointsAndControllerInput) {
   Sink sink;
   bus->subscribe("RT_.*", &Sink::on, &sink);
 
-  std::vector<DeviceDescription> devs = {{"bess1", "bess", "B04", "abc"}, {"evcs1", "evcs", "B05", "abc"}};
+  std::vector<DeviceDescription> devs = {{"bess1", DeviceRole::Storage, "bess", "B04", "abc"}, {"evcs1", DeviceRole::EvCharging, "evcs", "B05", "abc"}};
   std::vector<std::vector<Setpoint>> sp = {{{12.5, kNaN}}, {{1.0, 2.0}, {kNaN, -3.0}}};
   bus->publish("RT_SP", &static_cast<const evgrid_lcm::setpoints_t&>(msg::to_lcm(sp, devs, 1.5e9, 42, 7)));
 
@@ -397,7 +397,7 @@ struct FakeRemote {
 struct RemoteFixture {
   lcm::LCM bus{"memq://"};
   FakeRemote fake{&bus};
-  std::vector<DeviceDescription> devs = {{"bess1", "bess", "", "abc"}, {"office", "load", "", "abc"}};
+  std::vector<DeviceDescription> devs = {{"bess1", DeviceRole::Storage, "bess", "", "abc"}, {"office", DeviceRole::Load, "load", "", "abc"}};
   std::vector<std::vector<PointStatus>> status;
   GridState grid;
   LinearGridModel lin;

@@ -9,6 +9,6 @@ static void destroy(void* p) { (void)p; }
 
 static const EvgridPluginDescriptor d = {
     EVGRID_PLUGIN_API_VERSION, 16u, EVGRID_KIND_CONTROLLER, "old_layout", "1.0.0",
-    "Descriptor of another layout", 0, 0, sizeof(EvgridParamSpec), create, destroy};
+    "Descriptor of another layout", 0, 0, sizeof(EvgridParamSpec), create, destroy, EVGRID_ROLE_NONE};
 
-EVGRID_EXPORT const EvgridPluginDescriptor* evgrid_plugin_entry_v1(void) { return &d; }
+EVGRID_EXPORT const EvgridPluginDescriptor* evgrid_plugin_entry_v3(void) { return &d; }

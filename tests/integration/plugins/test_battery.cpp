@@ -4,8 +4,9 @@
 
 #include <cmath>
 
-class TestBattery final : public evgrid::Device {
+class TestBattery final : public evgrid::DeviceWith<evgrid::IChannels> {
  public:
+  static constexpr evgrid::DeviceRole role = evgrid::DeviceRole::Storage;
   static std::vector<evgrid::ParamSpec> parameters() {
     namespace p = evgrid::param;
     return {p::number("p_max_kw", "kW", 10.0, 0.0, 1e4, "Power rating."),

@@ -43,7 +43,7 @@ inline DeviceUnderTest make_device(const std::string& plugin, const std::string&
   d.run.days = 1;
   d.run.dt_phys_s = 5;
   d.run.dt_ctrl_s = 30;
-  d.dev->init(d.run, DeviceDescription{name, plugin, "", phases});
+  d.dev->init(d.run, DeviceDescription{name, lib->role(), plugin, "", phases});
   return d;
 }
 

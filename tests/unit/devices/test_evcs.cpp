@@ -55,7 +55,7 @@ TEST(Evcs, EnergyDrawnEqualsStoredEnergyOverEfficiency) {
   auto f = sessions({"a,dev,ccs1," + at(0) + "," + at(1) + ",60,0.2,0.9,50,3"});
   auto d = make_device("evcs", station(f, "charge_efficiency = 0.9\n"));
   const double e = d.run_for(3600);
-  auto recs = d.dev->session_records();
+  auto recs = capability<ISessionLog>(*d.dev)->session_records();
   ASSERT_EQ(recs.size(), 1u);
   EXPECT_NEAR(recs[0].energy_kwh, e, 1e-9);
   EXPECT_NEAR((recs[0].soc_departure - 0.2) * 60.0, 0.9 * e, 1e-9);
@@ -97,10 +97,10 @@ TEST(Evcs, NoMoreThanMaxActivePlugsDeliverFirstComeFirstServed) {
   EXPECT_GT(s[0].p_max_kw, 0);
   EXPECT_GT(s[1].p_max_kw, 0);
   EXPECT_EQ(s[2].p_max_kw, 0.0);  // the third arrival waits for a slot
-  std::vector<double> ch(d.dev->channels().size());
+  std::vector<double> ch(capability<IChannels>(*d.dev)->channels().size());
   for (int i = 0; i < 500; ++i) {
     d.step(5);
-    d.dev->channel_values(ch);
+    capability<IChannels>(*d.dev)->channel_values(ch);
     ASSERT_LE(ch.back(), 2.0) << "more than 2 plugs delivering at step " << i;
   }
   // After "a" left at 01:00, "c" gets the slot.
@@ -114,8 +114,8 @@ TEST(Evcs, StationLimitIsSharedInArrivalOrder) {
   auto d = make_device("evcs", station(f));
   PhasePower p = d.step(5);
   EXPECT_NEAR(p.p_total_kw(), 172.0, 1e-9);
-  std::vector<double> ch(d.dev->channels().size());
-  d.dev->channel_values(ch);
+  std::vector<double> ch(capability<IChannels>(*d.dev)->channels().size());
+  capability<IChannels>(*d.dev)->channel_values(ch);
   EXPECT_NEAR(ch[0], 150.0, 1e-9);  // ccs1.p_kw: first in the file, same arrival
   EXPECT_NEAR(ch[2], 22.0, 1e-9);   // ccs2.p_kw: what is left
 }
@@ -124,7 +124,7 @@ TEST(Evcs, DepartureBeforeTheTargetIsRecordedAsUnmet) {
   auto f = sessions({"a,dev,ccs1," + at(0) + "," + at(0.25) + ",80,0.1,0.9,50,3"});
   auto d = make_device("evcs", station(f, "charge_efficiency = 1\n"));
   d.run_for(3600);
-  auto r = d.dev->session_records();
+  auto r = capability<ISessionLog>(*d.dev)->session_records();
   ASSERT_EQ(r.size(), 1u);
   EXPECT_NEAR(r[0].energy_kwh, 12.5, 1e-9);
   EXPECT_NEAR(r[0].soc_departure, 0.1 + 12.5 / 80, 1e-12);
@@ -141,7 +141,7 @@ TEST(Evcs, AnEvFindingNoFreePlugIsNotServed) {
                      "d,dev,," + at(0.5) + "," + at(2) + ",60,0.2,0.9,30,3"});
   auto d = make_device("evcs", station(f));
   d.run_for(3600);
-  auto r = d.dev->session_records();
+  auto r = capability<ISessionLog>(*d.dev)->session_records();
   ASSERT_EQ(r.size(), 4u);
   EXPECT_EQ(r[0].plug, "ccs1");
   EXPECT_EQ(r[1].plug, "ccs2");
@@ -170,7 +170,7 @@ TEST(Evcs, DeslSessionsAreImported) {
   (void)d;
   // 2023-05-15 is covered by the DESL data: check that the day's sessions were taken.
   d.run_for(86400.0, 30.0);
-  auto r = d.dev->session_records();
+  auto r = capability<ISessionLog>(*d.dev)->session_records();
   EXPECT_GT(r.size(), 0u);
   for (const auto& s : r) {
     EXPECT_TRUE(s.plug == "CCS1" || s.plug == "CCS2" || !s.note.empty()) << s.session_id;

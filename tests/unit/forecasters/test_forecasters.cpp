@@ -50,7 +50,7 @@ TEST(DayaheadPersistence, InterpolatesBetweenPeriodCentresAndReplacesTheFirstSte
   Store st;
   st.series.emplace("da", dayahead());
   auto f = make<Forecaster>(PluginKind::Forecaster, "dayahead_persistence", "trace = \"da\"\n");
-  f->init(run_info(st), DeviceDescription{"dev", "load", "", "abc"});
+  f->init(run_info(st), DeviceDescription{"dev", DeviceRole::Load, "load", "", "abc"});
   Measurements m;
   PointStatus ps;
   ps.p_kw = 13.0;
@@ -76,7 +76,7 @@ TEST(DayaheadPersistence, AMissingColumnNamesIt) {
   st.series.emplace("da", dayahead());
   auto f = make<Forecaster>(PluginKind::Forecaster, "dayahead_persistence", "trace = \"da\"\n");
   try {
-    f->init(run_info(st), DeviceDescription{"pv9", "pv", "", "abc"});
+    f->init(run_info(st), DeviceDescription{"pv9", DeviceRole::Generation, "pv", "", "abc"});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pv9.p_kw"), std::string::npos) << e.what();
@@ -88,9 +88,9 @@ TEST(Oracle, ForecastsTheDevicesFutureExactlyAndRefusesControllableDevices) {
   st.series.emplace("load", io::TimeSeries({kT0, kT0 + 3600, kT0 + 86400}, {"p_kw"}, {{0.0, 36.0, 36.0}}));
   RunInfo ri = run_info(st);
   auto dev = make<Device>(PluginKind::Device, "load", "trace = \"load\"\n");
-  dev->init(ri, DeviceDescription{"office", "load", "", "abc"});
+  dev->init(ri, DeviceDescription{"office", DeviceRole::Load, "load", "", "abc"});
   auto f = make<Forecaster>(PluginKind::Forecaster, "oracle", "");
-  f->init(ri, DeviceDescription{"office", "load", "", "abc"});
+  f->init(ri, DeviceDescription{"office", DeviceRole::Load, "load", "", "abc"});
   Measurements m;
   m.devices = {dev->status(kT0)};
   ForecastRequest req;
@@ -112,7 +112,7 @@ TEST(Oracle, ForecastsTheDevicesFutureExactlyAndRefusesControllableDevices) {
 
   auto bess = make<Device>(PluginKind::Device, "bess", "capacity_kwh = 10\ns_max_kva = 5\n");
   req.device = bess.get();
-  f->init(ri, DeviceDescription{"b", "bess", "", "abc"});
+  f->init(ri, DeviceDescription{"b", DeviceRole::Storage, "bess", "", "abc"});
   EXPECT_THROW(f->forecast(req, out), Error);
 }
 
@@ -164,9 +164,9 @@ TEST(PvModel, WithClearSkyMeasurementsItMatchesThePvDevice) {
   RunInfo ri = run_info(st);
   const std::string plant = "kwp = 13\ntilt_deg = 20\nazimuth_deg = 180\n";
   auto dev = make<Device>(PluginKind::Device, "pv", "ghi_trace = \"w\"\n" + plant);
-  dev->init(ri, DeviceDescription{"pv1", "pv", "", "abc"});
+  dev->init(ri, DeviceDescription{"pv1", DeviceRole::Generation, "pv", "", "abc"});
   auto f = make<Forecaster>(PluginKind::Forecaster, "pv_model", "ghi_trace = \"w\"\nreplace_first = false\n" + plant);
-  f->init(ri, DeviceDescription{"pv1", "pv", "", "abc"});
+  f->init(ri, DeviceDescription{"pv1", DeviceRole::Generation, "pv", "", "abc"});
   Measurements m;
   m.devices = {dev->status(kT0)};
   ForecastRequest req;
@@ -192,7 +192,7 @@ TEST(LoadModel, ForecastsTheOfficeProfileInLocalTime) {
                             "model_file = \"" EVGRID_SOURCE_DIR "/traces/ell/office_a_load_model.toml\"\nreplace_first = false\n");
   RunInfo ri = run_info(st);
   ri.utc_offset_min = 120;
-  f->init(ri, DeviceDescription{"office_a", "load", "", "abc"});
+  f->init(ri, DeviceDescription{"office_a", DeviceRole::Load, "load", "", "abc"});
   Measurements m;
   m.devices = {{PointStatus{}}};
   ForecastRequest req;

@@ -13,7 +13,7 @@
 #include "evgrid/models/weather.hpp"
 #include "evgrid/sdk.hpp"
 
-extern "C" const EvgridPluginDescriptor* evgrid_plugin_entry_v1(void);
+extern "C" const EvgridPluginDescriptor* EVGRID_PLUGIN_ENTRY_FN(void);
 
 namespace m = evgrid::models;
 
@@ -49,7 +49,7 @@ struct Fixture {
 
 /// The ParamSet the host would build: every declared default, then `given`.
 evgrid::ParamSet params(const std::map<std::string, evgrid::ParamSet::Value>& given) {
-  const EvgridPluginDescriptor* d = evgrid_plugin_entry_v1();
+  const EvgridPluginDescriptor* d = EVGRID_PLUGIN_ENTRY_FN();
   evgrid::ParamSet ps("devices.pv1 (plugin pv)");
   for (std::uint32_t i = 0; i < d->n_params; ++i) {
     const EvgridParamSpec& s = d->params[i];
@@ -67,7 +67,7 @@ std::unique_ptr<evgrid::Device> make(const std::map<std::string, evgrid::ParamSe
   evgrid::ParamSet ps = params(given);
   void* obj = nullptr;
   char err[512] = "";
-  const int rc = evgrid_plugin_entry_v1()->create(&ps, &obj, err, sizeof err);
+  const int rc = EVGRID_PLUGIN_ENTRY_FN()->create(&ps, &obj, err, sizeof err);
   if (rc != EVGRID_OK) throw evgrid::InputError("", 0, err);
   return std::unique_ptr<evgrid::Device>(static_cast<evgrid::Device*>(obj));
 }
@@ -87,7 +87,7 @@ double day_energy_kwh(evgrid::Device& dev, double dt, evgrid::PhasePower* noon =
 TEST(PvDevice, GeneratesNegativePowerSplitOverItsPhases) {
   Fixture f;
   auto dev = make({{"ghi_trace", std::string("weather")}});
-  dev->init(f.run, {"pv1", "pv", "B14", "abc"});
+  dev->init(f.run, {"pv1", evgrid::DeviceRole::Generation, "pv", "B14", "abc"});
   evgrid::PhasePower noon;
   const double e = day_energy_kwh(*dev, 300.0, &noon);
   EXPECT_LT(e, -60.0);  // a sunny June day: 60–95 kWh generated
@@ -99,16 +99,16 @@ TEST(PvDevice, GeneratesNegativePowerSplitOverItsPhases) {
   const auto st = dev->status(kStart + 86400.0);
   ASSERT_EQ(st.size(), 1u);
   EXPECT_FALSE(st[0].controllable_p);
-  ASSERT_EQ(dev->channels().size(), 4u);
+  ASSERT_EQ(evgrid::capability<evgrid::IChannels>(*dev)->channels().size(), 4u);
 
   auto one = make({{"ghi_trace", std::string("weather")}});
-  one->init(f.run, {"pv1", "pv", "B14", "b"});
+  one->init(f.run, {"pv1", evgrid::DeviceRole::Generation, "pv", "B14", "b"});
   const evgrid::PhasePower p = one->step(kStart + 13.5 * 3600.0, 300.0, evgrid::PortVoltage{});
   EXPECT_EQ(p.p_kw[0], 0.0);
   EXPECT_EQ(p.p_kw[2], 0.0);
   EXPECT_DOUBLE_EQ(p.p_kw[1], noon.p_total_kw());
   std::vector<double> ch(4);
-  one->channel_values(ch);
+  evgrid::capability<evgrid::IChannels>(*one)->channel_values(ch);
   EXPECT_GT(ch[0], 600.0);        // GHI
   EXPECT_GT(ch[1], ch[0]);        // POA above GHI: near solar noon the sun is ~3° off the normal
   EXPECT_GT(ch[2], 30.0);         // cell temperature well above the air
@@ -117,7 +117,7 @@ TEST(PvDevice, GeneratesNegativePowerSplitOverItsPhases) {
 TEST(PvDevice, AStepIsTheAverageOfItsSubsteps) {
   Fixture f;
   auto dev = make({{"ghi_trace", std::string("weather")}, {"max_substep_s", 60.0}});
-  dev->init(f.run, {"pv1", "pv", "", "abc"});
+  dev->init(f.run, {"pv1", evgrid::DeviceRole::Generation, "pv", "", "abc"});
   const double t0 = kStart + 10 * 3600.0;
   const double p600 = dev->step(t0, 600.0, {}).p_total_kw();
   double sum = 0.0;
@@ -133,7 +133,7 @@ TEST(PvDevice, PlantFileValuesUnlessTheScenarioGivesThem) {
   auto file = make({{"ghi_trace", std::string("weather")}, {"plant_file", std::string("plant.toml")}});
   auto over = make({{"ghi_trace", std::string("weather")}, {"plant_file", std::string("plant.toml")},
                     {"kwp", 26.0}});
-  for (auto* d : {base.get(), file.get(), over.get()}) d->init(f.run, {"pv1", "pv", "", "abc"});
+  for (auto* d : {base.get(), file.get(), over.get()}) d->init(f.run, {"pv1", evgrid::DeviceRole::Generation, "pv", "", "abc"});
   const double eb = day_energy_kwh(*base, 600.0), ef = day_energy_kwh(*file, 600.0),
                eo = day_energy_kwh(*over, 600.0);
   EXPECT_NEAR(ef / eb, 0.5, 1e-9);
@@ -152,7 +152,7 @@ TEST(PvDevice, ErrorsNameTheParameter) {
   }
   auto dev = make({{"ghi_trace", std::string("weather")}, {"temp_column", std::string("t_air")}});
   try {
-    dev->init(f.run, {"pv1", "pv", "", "abc"});
+    dev->init(f.run, {"pv1", evgrid::DeviceRole::Generation, "pv", "", "abc"});
     FAIL();
   } catch (const evgrid::InputError& e) {
     EXPECT_EQ(e.line(), 11);
@@ -161,5 +161,5 @@ TEST(PvDevice, ErrorsNameTheParameter) {
   evgrid::RunInfo late = f.run;
   late.days = 2;  // the trace covers one day only
   auto d2 = make({{"ghi_trace", std::string("weather")}});
-  EXPECT_THROW(d2->init(late, {"pv1", "pv", "", "abc"}), evgrid::InputError);
+  EXPECT_THROW(d2->init(late, {"pv1", evgrid::DeviceRole::Generation, "pv", "", "abc"}), evgrid::InputError);
 }

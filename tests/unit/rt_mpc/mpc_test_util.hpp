@@ -26,7 +26,7 @@ struct Scene {
   }
 
   int add_load(const std::string& name, double p_kw, double q_kvar = 0.0, bool with_forecast = true, int H = 10) {
-    devices.push_back({name, "load", "", "abc"});
+    devices.push_back({name, DeviceRole::Load, "load", "", "abc"});
     PointStatus s;
     s.p_kw = p_kw;
     s.q_kvar = q_kvar;
@@ -43,7 +43,7 @@ struct Scene {
 
   int add_bess(const std::string& name, double cap_kwh, double s_max, double soc, double soc_min = 0.2,
                double soc_max = 0.9, double eta = 0.95) {
-    devices.push_back({name, "bess", "", "abc"});
+    devices.push_back({name, DeviceRole::Storage, "bess", "", "abc"});
     PointStatus s;
     s.controllable_p = s.controllable_q = true;
     const double h = 30.0 / 3600.0;
@@ -66,7 +66,7 @@ struct Scene {
     double soc = 0.3, capacity = 50, target = 0.8, departure_in_s = 3600, p_max = 22, p_meas = 0;
   };
   int add_evcs(const std::string& name, const std::vector<Plug>& plugs) {
-    devices.push_back({name, "evcs", "", "abc"});
+    devices.push_back({name, DeviceRole::EvCharging, "evcs", "", "abc"});
     std::vector<PointStatus> pts;
     for (std::size_t i = 0; i < plugs.size(); ++i) {
       const Plug& p = plugs[i];

@@ -4,12 +4,18 @@
 // environment variable EVGRID_PLUGIN_PATH (':'-separated), then the install folder
 // <dir of the evgrid binary>/../lib/evgrid/plugins — which, in the build tree, is where the
 // plugins are built, so `build/.../bin/evgrid` finds them without any environment variable.
-// A plugin library is a file named evgrid_*.so in one of these directories. When two libraries
-// declare the same kind and name, the first in search order is used.
+// A folder named in plugin_path, --plugin-path or EVGRID_PLUGIN_PATH that does not exist is a
+// PluginError; the install folder is skipped when absent (a program outside the evgrid layout).
 //
-// Loading checks the C entry point (evgrid/plugin.h): a missing symbol, another API version or
-// another descriptor layout is a PluginError that names the file, what it found and what this
-// evgrid expects.
+// A plugin library is any shared library (*.so, *.so.N) in one of these directories that exports
+// the entry point evgrid_plugin_entry_v<N> (read from its dynamic symbol table before anything
+// is loaded), whatever its file name. Other shared libraries are skipped and listed by
+// skipped() with the reason; when two libraries declare the same kind and name, the first in
+// search order is used and the other is listed as shadowed.
+//
+// Loading checks the C entry point (evgrid/plugin.h): another API version, another descriptor
+// layout or a device without a role is a PluginError that names the file, what it found and what
+// this evgrid expects.
 #pragma once
 
 #include <filesystem>
@@ -20,6 +26,7 @@
 
 #include "evgrid/params.hpp"
 #include "evgrid/plugin.h"
+#include "evgrid/types.hpp"
 
 namespace evgrid {
 
@@ -45,6 +52,10 @@ class PluginLibrary {
   std::string name() const { return desc_->name; }
   std::string version() const { return desc_->version; }
   std::string summary() const { return desc_->summary; }
+  /// A device plugin's declared role (DeviceRole::Other for the other kinds, which have none).
+  DeviceRole role() const {
+    return kind_ == PluginKind::Device ? static_cast<DeviceRole>(desc_->device_role) : DeviceRole::Other;
+  }
   /// The declared parameters, copied from the descriptor.
   const std::vector<ParamSpec>& parameters() const { return params_; }
 
@@ -101,7 +112,8 @@ struct PluginProblem {
 
 class PluginHost {
  public:
-  /// `extra_dirs` come first (a scenario's plugin_path, already absolute).
+  /// `extra_dirs` come first (a scenario's plugin_path, --plugin-path; already absolute).
+  /// Throws PluginError if one of them or of EVGRID_PLUGIN_PATH is not a directory.
   explicit PluginHost(std::vector<std::filesystem::path> extra_dirs = {});
 
   /// The directories searched, in order (existing or not).
@@ -109,8 +121,12 @@ class PluginHost {
 
   /// Every usable plugin on the search path (first of each kind+name), sorted by kind and name.
   std::vector<std::shared_ptr<PluginLibrary>> all();
-  /// Files that look like plugins but failed to load, with the reason.
+  /// Files that export an evgrid entry point but could not be used (another API version,
+  /// another layout, a failed load), with the reason.
   const std::vector<PluginProblem>& problems();
+  /// Shared libraries on the search path that were not used, with the reason: no evgrid entry
+  /// point (not a plugin), or shadowed by a plugin of the same kind and name found earlier.
+  const std::vector<PluginProblem>& skipped();
 
   /// The plugin of that kind and name. Throws PluginError saying what was asked for, where it
   /// looked and what it found (other kinds of that name, or the available names of that kind).
@@ -136,6 +152,7 @@ class PluginHost {
   bool scanned_ = false;
   std::vector<std::shared_ptr<PluginLibrary>> libs_;
   std::vector<PluginProblem> problems_;
+  std::vector<PluginProblem> skipped_;
 };
 
 /// Formats a plugin's parameter table for `evgrid plugins --describe`.

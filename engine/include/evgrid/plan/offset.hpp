@@ -16,9 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "evgrid/types.hpp"
+
 namespace evgrid::plan {
 
-/// One battery, as the `bess` device declares it.
+/// One battery (a device of role Storage), as it declares itself.
 struct Battery {
   std::string name;
   double capacity_kwh = 0.0;
@@ -29,6 +31,11 @@ struct Battery {
   double eta_charge = 1.0;      ///< stored / drawn
   double eta_discharge = 1.0;   ///< delivered / taken from store
 };
+
+/// The battery that a Storage device's control point declares (PointStatus: capacity, SoC window,
+/// SoC, efficiencies, p_rated_kw, else s_max_kva, else the larger of |p_min_kw|, |p_max_kw|).
+/// Throws evgrid::Error naming `name` when the status lacks one of them.
+Battery battery_from_status(const std::string& name, const PointStatus& s);
 
 struct OffsetOptions {
   double period_h = 5.0 / 60.0;     ///< dispatch period length, hours
