@@ -38,6 +38,9 @@ constexpr const char* kCMakeLists = R"TEMPLATE(# The evgrid @kind@ plugin `@name
 #   ctest --test-dir build --output-on-failure
 cmake_minimum_required(VERSION 3.20)
 project(@name@ VERSION 1.0.0 LANGUAGES CXX)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
 
 # evgrid::sdk, EVGRID_EXECUTABLE, EVGRID_PLUGIN_API_VERSION and evgrid_add_plugin().
 find_package(evgrid REQUIRED)
@@ -652,8 +655,8 @@ constexpr const char* kPlannerUsage = R"TEMPLATE(The scenario's one planner, cal
     p_base_kw = 12.0
     soc_target = 0.6
 
-Each day's plan is in `tracking_errors.csv` (column `plan_kw`... see evgrid's docs/scenarios.md)
-and the line the planner writes is in `events.csv` (source `planner`, event `plan`).
+The plan of every dispatch period is the column `p_disp_kw` of the run's `tracking_errors.csv`;
+the line the planner writes each day is in `events.csv` (source `planner`, event `plan`).
 )TEMPLATE";
 
 constexpr const char* kPlannerParams = R"TEMPLATE(| name | unit | default | range | meaning |
