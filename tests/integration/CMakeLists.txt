@@ -40,3 +40,11 @@ add_test(NAME evgrid_sensitivities_cli_vs_finite_differences
 set_tests_properties(evgrid_sensitivities_cli_vs_finite_differences PROPERTIES LABELS integration)
 
 add_subdirectory(lcm)
+
+# The installed SDK end to end (docs/sdk.md): the build tree installed into a temporary prefix,
+# `evgrid new` of every plugin kind, each project built against the prefix and run by the
+# installed evgrid. Builds with -j 2: counted as two processors.
+add_test(NAME evgrid_sdk_end_to_end
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sdk-work
+          ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
+set_tests_properties(evgrid_sdk_end_to_end PROPERTIES LABELS "integration;sdk" PROCESSORS 2 TIMEOUT 600)
