@@ -11,7 +11,8 @@ check() { if ! eval "$2"; then echo "FAIL: $1"; fails=$((fails + 1)); else echo 
 unset EVGRID_PLUGIN_PATH
 "$EVGRID" plugins > "$WORK/plugins.txt" 2> "$WORK/plugins.err"
 check "plugins exits 0" "[ $? -eq 0 ]"
-check "plugins lists the load device" "grep -Eq '^device +load +1\.0\.0 ' '$WORK/plugins.txt'"
+check "plugins lists the load device with its role" "grep -Eq '^device/load +load +1\.0\.0 ' '$WORK/plugins.txt'"
+check "plugins lists the bess device as storage" "grep -Eq '^device/storage +bess ' '$WORK/plugins.txt'"
 check "plugins lists the uncontrolled controller" "grep -Eq '^controller +uncontrolled ' '$WORK/plugins.txt'"
 "$EVGRID" plugins --describe load > "$WORK/describe.txt"
 check "describe prints the parameters" "grep -q 'power_factor  (a number, 1)  default 1.0  range \[0.05, 1\]' '$WORK/describe.txt'"
@@ -42,7 +43,7 @@ plan_err() {  # plan_err NAME EXPECTED_RC PATTERN ARGS...
   check "plan: $name says why" "grep -qF -- '$pat' '$WORK/plan.err'"
   check "plan: $name writes no plan" "[ ! -e '$WORK/bad_plan.csv' ]"
 }
-plan_err "robust without a bess device" 2 'expected at least one device with plugin = "bess"' \
+plan_err "robust without a storage device" 2 'expected at least one device of role storage' \
   scenarios/default.toml --offset robust --members 2
 plan_err "robust with one member" 2 '--members: --offset robust needs at least 2' \
   traces/ell/day1/forecast.toml --offset robust --members 1

@@ -69,34 +69,68 @@ Scenario load_or_fail(const std::string& file, const ScenarioOverrides& o) {
   }
 }
 
+/// The scenario overrides that `run` and `validate` share.
+struct OverrideOptions {
+  std::string controller;
+  std::vector<std::string> set;
+  std::vector<std::string> plugin_path;
+  std::int64_t seed = -1;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--controller", controller,
+                    "Use this controller plugin: the same as the scenario's keeps its [controller] "
+                    "parameters, another one starts from its defaults");
+    cmd->add_option("--set", set,
+                    "KEY=VALUE: set a scenario value (dotted key, e.g. controller.backend=clp, "
+                    "days=2, devices.bess1.capacity_kwh=500); repeatable, applied in order")
+        ->type_name("KEY=VALUE");
+    cmd->add_option("--seed", seed, "The scenario's seed (every plugin instance's seed derives from it)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--plugin-path", plugin_path, "Search this plugin folder first (repeatable; must exist)");
+  }
+  ScenarioOverrides overrides() const {
+    ScenarioOverrides o;
+    o.controller = controller;
+    o.set = set;
+    if (seed >= 0) o.seed = static_cast<std::uint64_t>(seed);
+    o.plugin_path.assign(plugin_path.begin(), plugin_path.end());
+    return o;
+  }
+};
+
 }  // namespace
 
 void register_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Run a scenario and write its run directory");
   auto file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  auto controller = std::make_shared<std::string>();
+  auto ov = std::make_shared<OverrideOptions>();
   auto quiet = std::make_shared<bool>(false);
   auto realtime = std::make_shared<double>(0.0);
   cmd->add_option("scenario", *file, "Scenario TOML file")->required();
   cmd->add_option("-o,--output", *out, "Run directory (default: [output] dir, else runs/<name>)");
-  cmd->add_option("--controller", *controller, "Use this controller plugin instead of the scenario's");
+  ov->add_to(cmd);
   cmd->add_flag("-q,--quiet", *quiet, "Print nothing but errors");
   cmd->add_option("--realtime", *realtime, "Pace the clock to wall time, FACTOR times faster (--realtime = real time)")
       ->expected(0, 1)
       ->default_str("1");
   cmd->callback([=] {
-    ScenarioOverrides o;
+    ScenarioOverrides o = ov->overrides();
     o.output_dir = *out;
-    o.controller = *controller;
     Scenario sc = load_or_fail(*file, o);
     RunSummary s;
     try {
       Simulation sim(sc);
-      // Every message of the run goes to run.lcmlog (LCM's file provider).
+      // Every message of the run goes to run.lcmlog (LCM's file provider), unless [output]
+      // lcm_log = false.
       std::filesystem::create_directories(sc.output.dir);
-      msg::LcmRecorder lcm_log(msg::log_write_url((sc.output.dir / "run.lcmlog").string()));
-      sim.add_observer(&lcm_log);
+      std::unique_ptr<msg::LcmRecorder> lcm_log;
+      if (sc.output.lcm_log) {
+        lcm_log = std::make_unique<msg::LcmRecorder>(msg::log_write_url((sc.output.dir / "run.lcmlog").string()));
+        sim.add_observer(lcm_log.get());
+      } else {
+        std::filesystem::remove(sc.output.dir / "run.lcmlog");  // not a stale log of an earlier run
+      }
       std::unique_ptr<msg::RealtimePacer> pacer;
       if (cmd->count("--realtime") > 0) {
         pacer = std::make_unique<msg::RealtimePacer>(*realtime);
@@ -115,19 +149,21 @@ void register_run_command(CLI::App& app) {
 }
 
 void register_validate_command(CLI::App& app) {
-
   auto* cmd = app.add_subcommand("validate", "Check a scenario without running it");
   auto file = std::make_shared<std::string>();
+  auto ov = std::make_shared<OverrideOptions>();
   cmd->add_option("scenario", *file, "Scenario TOML file")->required();
+  ov->add_to(cmd);
   cmd->callback([=] {
-    Scenario sc = load_or_fail(*file, {});
+    Scenario sc = load_or_fail(*file, ov->overrides());
     try {
       Simulation sim(sc);  // also loads the traces and creates every plugin
     } catch (const Error& e) {
       fail(e.what(), 2);
     }
-    std::printf("%s: valid (%zu devices, controller %s, %d day(s))\n", sc.file.c_str(),
-                sc.devices.size(), sc.controller.library->name().c_str(), sc.days);
+    std::printf("%s: valid (%zu devices, controller %s, %d day(s), seed %llu)\n", sc.file.c_str(),
+                sc.devices.size(), sc.controller.library->name().c_str(), sc.days,
+                static_cast<unsigned long long>(sc.seed));
   });
 }
 

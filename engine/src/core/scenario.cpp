@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -48,7 +50,9 @@ std::string fmt_num(double v) {
   return b;
 }
 
-/// Reads one scenario file, with the file name and the table's own line for messages.
+/// Reads one scenario file, with the file name and the table's own line for messages. Values set
+/// on the command line (--set, --seed, --controller) are nodes whose source is that argument:
+/// messages about them name the argument instead of a line of the file.
 class Reader {
  public:
   explicit Reader(fs::path file) : file_(std::move(file)), dir_(file_.parent_path()) {}
@@ -56,12 +60,39 @@ class Reader {
   const fs::path& file() const { return file_; }
   const fs::path& dir() const { return dir_; }
 
+  /// Where a node comes from: FILE:LINE, or the command-line argument that set it.
+  SourceLocation where(const toml::node& n) const {
+    const auto& path = n.source().path;
+    if (path && !path->empty() && *path != file_.string()) return {fs::path(*path), 0};
+    return {file_, line_of(n)};
+  }
+
   [[noreturn]] void fail(int line, const std::string& msg) const {
     throw InputError(file_, line, msg);
   }
   [[noreturn]] void fail(const toml::node& n, const std::string& msg) const {
-    fail(line_of(n), msg);
+    const SourceLocation w = where(n);
+    throw InputError(w.file, w.line, msg);
   }
+
+  /// The text of a command-line value (KEY=TEXT), for a key whose expected type is a string:
+  /// `--set controller.backend=clp` and `--set devices.x.bus=650` set strings although TEXT alone
+  /// is not a TOML string, or is a TOML integer. nullptr for a node from the file.
+  void set_raw(const toml::node* n, std::string text) { raw_[n] = std::move(text); }
+  const std::string* raw(const toml::node& n) const {
+    auto it = raw_.find(&n);
+    return it == raw_.end() ? nullptr : &it->second;
+  }
+  /// A string-typed value: a TOML string, or the raw text of a command-line value.
+  const std::string* as_text(const toml::node& n) const {
+    if (n.is_string()) return &n.as_string()->get();
+    return raw(n);
+  }
+
+  /// Folders searched, after the scenario's own, for relative file paths (data_path,
+  /// EVGRID_DATA_PATH, the installed data folder).
+  void set_data_dirs(std::vector<fs::path> d) { data_dirs_ = std::move(d); }
+  const std::vector<fs::path>& data_dirs() const { return data_dirs_; }
 
   void check_keys(const toml::table& t, const std::string& where,
                   const std::vector<std::string>& allowed) const {
@@ -88,10 +119,11 @@ class Reader {
       if (def) return *def;
       fail(line_of(t), where + ": missing required key '" + key + "'");
     }
-    if (!n->is_string()) {
+    const std::string* text = as_text(*n);
+    if (text == nullptr) {
       fail(*n, where + "." + key + " is " + type_of(*n) + "; expected a string");
     }
-    std::string v = n->as_string()->get();
+    std::string v = *text;
     if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end()) {
       fail(*n, where + "." + key + " = \"" + v + "\": expected one of: " + join(choices));
     }
@@ -145,23 +177,113 @@ class Reader {
     return n->as_boolean()->get();
   }
 
+  /// A file named by the scenario: an absolute path, or a relative one looked up relative to the
+  /// scenario file's folder, then in each data folder (data_path, EVGRID_DATA_PATH, the installed
+  /// data folder) in order. The first existing file wins.
   fs::path existing_file(const toml::node& n, const std::string& what) const {
-    if (!n.is_string()) fail(n, what + " is " + type_of(n) + "; expected a file path (string)");
-    fs::path p = n.as_string()->get();
-    fs::path abs = p.is_absolute() ? p : (dir_ / p);
-    abs = abs.lexically_normal();
-    std::error_code ec;
-    if (!fs::is_regular_file(abs, ec)) {
-      fail(n, what + " = \"" + p.string() + "\": file not found (looked for " + abs.string() +
-                  "); expected an existing file, relative to the scenario file");
+    const std::string* text = as_text(n);
+    if (text == nullptr) fail(n, what + " is " + type_of(n) + "; expected a file path (string)");
+    fs::path p = *text;
+    std::vector<fs::path> tried;
+    if (p.is_absolute()) {
+      tried.push_back(p.lexically_normal());
+    } else {
+      // A --set value is relative to the working directory, like any path on a command line.
+      const bool from_cli = raw(n) != nullptr || where(n).file != file_;
+      tried.push_back(((from_cli ? fs::current_path() : dir_) / p).lexically_normal());
+      for (const fs::path& d : data_dirs_) tried.push_back((d / p).lexically_normal());
     }
-    return abs;
+    std::error_code ec;
+    for (const fs::path& abs : tried)
+      if (fs::is_regular_file(abs, ec)) return abs;
+    std::string looked;
+    for (const fs::path& abs : tried) looked += (looked.empty() ? "" : ", ") + abs.string();
+    fail(n, what + " = \"" + p.string() + "\": file not found (looked for " + looked +
+                "); expected an existing file, relative to the scenario file or to a data folder "
+                "(data_path, EVGRID_DATA_PATH, the installed data folder)");
   }
 
  private:
   fs::path file_;
   fs::path dir_;
+  std::map<const toml::node*, std::string> raw_;
+  std::vector<fs::path> data_dirs_;
 };
+
+/// The installed data folder: <dir of the running executable>/../share/evgrid (in the build tree,
+/// a mirror of the source tree's grids/, traces/ and scenarios/). Empty if it does not exist.
+fs::path installed_data_dir() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  fs::path d = (exe.parent_path() / ".." / "share" / "evgrid").lexically_normal();
+  return fs::is_directory(d, ec) ? d : fs::path();
+}
+
+/// Moves the value of `parsed` (a table {v = ...}) into `t` under `key`, keeping its source.
+toml::node* move_value_into(toml::table& t, const std::string& key, toml::table& parsed) {
+  toml::node* v = parsed.get("v");
+  v->visit([&](auto&& x) { t.insert_or_assign(key, std::move(x)); });
+  return t.get(key);
+}
+
+std::string toml_quoted(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') q.push_back('\\');
+    if (c == '\n') {
+      q += "\\n";
+      continue;
+    }
+    q.push_back(c);
+  }
+  return q + "\"";
+}
+
+/// Applies one command-line value, KEY=VALUE (dotted KEY into the scenario's tables), to `root`.
+/// VALUE is a TOML value (2, 0.5, true, [1, 2], "text", 2023-05-15T00:00:00+02:00); any other
+/// text is a string. `source` names the argument in messages.
+void apply_override(Reader& r, toml::table& root, const std::string& key_value, const std::string& source) {
+  const std::size_t eq = key_value.find('=');
+  auto bad = [&](const std::string& msg) { throw InputError(source, 0, msg); };
+  if (eq == std::string::npos || eq == 0) bad("expected KEY=VALUE with a dotted scenario key, e.g. controller.backend=clp");
+  const std::string key = key_value.substr(0, eq), value = key_value.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty() || part.find_first_of("[]\" ") != std::string::npos) {
+      bad("'" + key + "' is not a dotted key of plain names; expected e.g. devices.bess1.capacity_kwh "
+          "(array elements cannot be set)");
+    }
+    parts.push_back(part);
+  }
+  if (key.back() == '.') bad("'" + key + "' ends with a dot; expected e.g. controller.backend");
+  toml::table* t = &root;
+  std::string path;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (path.empty() ? "" : ".") + parts[i];
+    toml::node* n = t->get(parts[i]);
+    if (n == nullptr) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) bad(path + " is " + type_of(*n) + ", not a table; expected a key inside a table");
+    t = n->as_table();
+  }
+  if (const toml::node* old = t->get(parts.back()); old != nullptr && (old->is_table() || old->is_array_of_tables())) {
+    bad(key + " is " + type_of(*old) + "; --set sets one value, e.g. " + key + ".KEY=VALUE");
+  }
+  toml::table parsed;
+  bool typed = true;
+  try {
+    parsed = toml::parse("v = " + value, source);
+  } catch (const toml::parse_error&) {
+    typed = false;
+    parsed = toml::parse("v = " + toml_quoted(value), source);
+  }
+  toml::node* n = move_value_into(*t, parts.back(), parsed);
+  if (typed && !n->is_string()) r.set_raw(n, value);
+}
 
 bool version_matches(const std::string& have, const std::string& want) {
   if (want.empty()) return true;
@@ -212,8 +334,9 @@ ParamSet::Value to_value(const Reader& r, const toml::node& n, const ParamSpec& 
       if (!n.is_boolean()) return bad_type();
       return n.as_boolean()->get();
     case ParamType::String: {
-      if (!n.is_string()) return bad_type();
-      std::string v = n.as_string()->get();
+      const std::string* text = r.as_text(n);
+      if (text == nullptr) return bad_type();
+      std::string v = *text;
       if (!spec.choices.empty()) {
         std::vector<std::string> ch;
         std::stringstream ss(spec.choices);
@@ -227,8 +350,9 @@ ParamSet::Value to_value(const Reader& r, const toml::node& n, const ParamSpec& 
     case ParamType::Path:
       return r.existing_file(n, where + "." + spec.name).string();
     case ParamType::Trace: {
-      if (!n.is_string()) return bad_type();
-      std::string v = n.as_string()->get();
+      const std::string* text = r.as_text(n);
+      if (text == nullptr) return bad_type();
+      std::string v = *text;
       if (v.empty() && from_default) return v;
       if (!traces.count(v)) {
         std::vector<std::string> names(traces.begin(), traces.end());
@@ -307,7 +431,9 @@ void fill_params(const Reader& r, const toml::table& t, const std::vector<ParamS
       // The resolved scenario lives in the run directory: its paths are absolute.
       if (s.type == ParamType::Path) resolved.insert_or_assign(s.name, std::get<std::string>(v));
       if (s.type == ParamType::TableArray) resolved.insert_or_assign(s.name, std::move(rtables));
-      out.set(s.name, std::move(v), {r.file(), line_of(*n)}, true);
+      if (s.type == ParamType::String || s.type == ParamType::Trace)
+        resolved.insert_or_assign(s.name, std::get<std::string>(v));  // a --set text typed as a string
+      out.set(s.name, std::move(v), r.where(*n), true);
       continue;
     }
     if (s.required()) {
@@ -339,11 +465,11 @@ PluginRef plugin_ref(const Reader& r, PluginHost& host, const toml::table& t,
   ref.where = {r.file(), line_of(t)};
   std::string name = r.string(t, "plugin", where, nullptr);
   const toml::node* pn = t.get("plugin");
-  int pline = pn ? line_of(*pn) : line_of(t);
   try {
     ref.library = host.find(kind, name);
   } catch (const PluginError& e) {
-    r.fail(pline, where + ".plugin = \"" + name + "\": " + e.what());
+    if (pn) r.fail(*pn, where + ".plugin = \"" + name + "\": " + e.what());
+    r.fail(line_of(t), where + ".plugin = \"" + name + "\": " + e.what());
   }
   if (const toml::node* vn = t.get("version")) {
     if (!vn->is_string()) r.fail(*vn, where + ".version is " + type_of(*vn) + "; expected a string such as \"1\" or \"1.2\"");
@@ -397,18 +523,36 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     r.fail(static_cast<int>(e.source().begin.line),
            std::string("TOML syntax error: ") + std::string(e.description()));
   }
+  // Command-line overrides, before anything is read: --controller, then every --set in order,
+  // then --seed. Their nodes carry the argument as their source, for messages.
+  if (!o.controller.empty()) {
+    const std::string source = "--controller " + o.controller;
+    const toml::node* cur = root.get("controller");
+    const toml::node* cur_plugin = cur && cur->is_table() ? cur->as_table()->get("plugin") : nullptr;
+    const bool same = cur_plugin && cur_plugin->is_string() && cur_plugin->as_string()->get() == o.controller;
+    if (!same) {
+      // Another plugin: the scenario's [controller] parameters belong to the old one and are
+      // dropped (say so with --set controller.KEY=VALUE for the new one's).
+      toml::table parsed = toml::parse("v = {plugin = " + toml_quoted(o.controller) + "}", source);
+      move_value_into(root, "controller", parsed);
+    }
+  }
+  for (const std::string& kv : o.set) apply_override(r, root, kv, "--set " + kv);
+  if (o.seed) apply_override(r, root, "seed=" + std::to_string(*o.seed), "--seed " + std::to_string(*o.seed));
   toml::table resolved = root;
 
   Scenario sc;
   sc.file = file;
   r.check_keys(root, "the scenario",
-               {"name", "description", "start", "days", "seed", "plugin_path", "clock", "grid",
-                "traces", "devices", "forecasters", "planner", "estimator", "controller",
-                "output"});
+               {"name", "description", "start", "days", "seed", "plugin_path", "data_path", "clock",
+                "grid", "traces", "devices", "forecasters", "planner", "estimator", "controller",
+                "counterfactual", "output"});
   std::string def_name = file.stem().string();
   sc.name = r.string(root, "name", "scenario", &def_name);
   std::string empty;
   sc.description = r.string(root, "description", "scenario", &empty);
+  resolved.insert_or_assign("name", sc.name);
+  resolved.insert_or_assign("description", sc.description);
 
   const toml::node* start = root.get("start");
   if (start == nullptr) {
@@ -432,7 +576,47 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   sc.days = static_cast<int>(r.integer(root, "days", "scenario", &one, 1, 3660));
   std::int64_t seed = r.integer(root, "seed", "scenario", &one, 0, INT64_MAX);
   sc.seed = static_cast<std::uint64_t>(seed);
+  resolved.insert_or_assign("days", static_cast<std::int64_t>(sc.days));
+  resolved.insert_or_assign("seed", seed);
 
+  // data_path, then EVGRID_DATA_PATH, then the installed data folder: where relative file paths
+  // not found beside the scenario are looked for.
+  if (const toml::node* dp = root.get("data_path")) {
+    if (!dp->is_array()) r.fail(*dp, "data_path is " + type_of(*dp) + "; expected an array of directories");
+    for (const toml::node& e : *dp->as_array()) {
+      if (!e.is_string()) r.fail(e, "data_path: element is " + type_of(e) + "; expected a directory (string)");
+      fs::path d = e.as_string()->get();
+      d = (d.is_absolute() ? d : r.dir() / d).lexically_normal();
+      if (!fs::is_directory(d, ec)) {
+        r.fail(e, "data_path: directory " + d.string() + " does not exist; expected a folder of grids and traces");
+      }
+      sc.data_path.push_back(d);
+    }
+  }
+  if (const char* env = std::getenv("EVGRID_DATA_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':');) {
+      if (d.empty()) continue;
+      fs::path p = fs::absolute(d).lexically_normal();
+      if (!fs::is_directory(p, ec)) {
+        throw InputError("EVGRID_DATA_PATH", 0, "directory " + p.string() + " does not exist; expected a folder of grids and traces");
+      }
+      sc.data_path.push_back(p);
+    }
+  }
+  {
+    std::vector<fs::path> dirs = sc.data_path;
+    if (fs::path inst = installed_data_dir(); !inst.empty()) dirs.push_back(inst);
+    r.set_data_dirs(std::move(dirs));
+  }
+
+  for (const fs::path& d : o.plugin_path) {
+    fs::path a = fs::absolute(d).lexically_normal();
+    if (!fs::is_directory(a, ec)) {
+      throw InputError("--plugin-path " + d.string(), 0, "directory " + a.string() + " does not exist; expected a directory of plugin libraries");
+    }
+    sc.plugin_path.push_back(a);
+  }
   if (const toml::node* pp = root.get("plugin_path")) {
     if (!pp->is_array()) r.fail(*pp, "plugin_path is " + type_of(*pp) + "; expected an array of directories");
     for (const toml::node& e : *pp->as_array()) {
@@ -445,7 +629,13 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
       sc.plugin_path.push_back(d);
     }
   }
-  PluginHost host(sc.plugin_path);
+  std::unique_ptr<PluginHost> host_ptr;
+  try {
+    host_ptr = std::make_unique<PluginHost>(sc.plugin_path);
+  } catch (const PluginError& e) {
+    throw InputError("EVGRID_PLUGIN_PATH", 0, e.what());
+  }
+  PluginHost& host = *host_ptr;
 
   // [clock]
   toml::table empty_table;
@@ -497,6 +687,14 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   double vmin = 0.95, vmax = 1.05;
   sc.grid.v_min_pu = r.number(*grid, "v_min_pu", "grid", &vmin, 0.5, 1.0);
   sc.grid.v_max_pu = r.number(*grid, "v_max_pu", "grid", &vmax, 1.0, 1.5);
+  {
+    toml::table g;
+    g.insert("model", sc.grid.model);
+    g.insert("taps", sc.grid.taps);
+    g.insert("v_min_pu", sc.grid.v_min_pu);
+    g.insert("v_max_pu", sc.grid.v_max_pu);
+    resolved.insert_or_assign("grid", std::move(g));
+  }
   if (sc.grid.model == "file") {
     const toml::node* gf = grid->get("file");
     if (gf == nullptr) r.fail(line_of(*grid), "grid: model = \"file\" needs key 'file' (an OpenDSS .dss or native .toml grid)");
@@ -533,7 +731,12 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
         }
       }
       trace_names.insert(name);
-      resolved.get("traces")->as_table()->get(name)->as_table()->insert_or_assign("file", ts.file.string());
+      {
+        toml::table& rt = *resolved.get("traces")->as_table()->get(name)->as_table();
+        rt.insert_or_assign("file", ts.file.string());
+        rt.insert_or_assign("fill", ts.fill);
+        rt.insert_or_assign("time_column", ts.time_column);
+      }
       sc.traces.push_back(std::move(ts));
     }
   }
@@ -558,6 +761,8 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
       if (sc.grid.model == "file" && ds.bus.empty()) {
         r.fail(line_of(t), "[" + where + "]: missing key 'bus'; expected the grid bus the device connects to");
       }
+      rt.insert_or_assign("bus", ds.bus);
+      rt.insert_or_assign("phases", ds.phases);
       sc.devices.push_back(std::move(ds));
     }
   }
@@ -591,14 +796,10 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   }
 
   // [planner], [estimator], [controller]
-  auto single = [&](const std::string& key, PluginKind kind, const std::string& def_plugin,
-                    const std::string& override_name) {
-    toml::table synthetic;  // for a default or an override (no lines to point at)
+  auto single = [&](const std::string& key, PluginKind kind, const std::string& def_plugin) {
+    toml::table synthetic;  // for a default (no lines to point at)
     const toml::table* t = &synthetic;
-    if (!override_name.empty()) {
-      // An override replaces the table: its parameters belong to another plugin.
-      synthetic.insert("plugin", override_name);
-    } else if (const toml::node* n = root.get(key)) {
+    if (const toml::node* n = root.get(key)) {
       if (!n->is_table()) r.fail(*n, key + " is " + type_of(*n) + "; expected a table [" + key + "]");
       t = n->as_table();
     } else if (def_plugin.empty()) {
@@ -610,19 +811,63 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     return plugin_ref(r, host, *t, key, kind, kPluginHostKeys, trace_names,
                       *resolved.get(key)->as_table());
   };
-  sc.planner = single("planner", PluginKind::Planner, "", "");
-  sc.estimator = single("estimator", PluginKind::Estimator, "ideal", "");
-  sc.controller = single("controller", PluginKind::Controller, "", o.controller);
+  sc.planner = single("planner", PluginKind::Planner, "");
+  sc.estimator = single("estimator", PluginKind::Estimator, "ideal");
+  sc.controller = single("controller", PluginKind::Controller, "");
+
+  // [counterfactual]: the no-control run beside the controlled one.
+  const toml::table* cf = &empty_table;
+  if (root.get("counterfactual")) cf = &r.table(root, "counterfactual", "the scenario");
+  r.check_keys(*cf, "[counterfactual]", {"enabled", "controller"});
+  sc.counterfactual.enabled = r.boolean(*cf, "enabled", "counterfactual", true);
+  {
+    std::string def_cf = "uncontrolled";
+    std::string name = r.string(*cf, "controller", "counterfactual", &def_cf);
+    try {
+      sc.counterfactual.controller = host.find(PluginKind::Controller, name);
+    } catch (const PluginError& e) {
+      if (const toml::node* n = cf->get("controller")) r.fail(*n, "counterfactual.controller = \"" + name + "\": " + e.what());
+      throw InputError(file, 0, "[counterfactual]: the default no-control controller: " + std::string(e.what()));
+    }
+    if (!sc.counterfactual.controller->parameters().empty()) {
+      std::vector<std::string> required;
+      for (const ParamSpec& s : sc.counterfactual.controller->parameters())
+        if (s.required()) required.push_back(s.name);
+      if (!required.empty()) {
+        r.fail(cf->get("controller") ? *cf->get("controller") : static_cast<const toml::node&>(*cf),
+               "counterfactual.controller = \"" + name + "\": the plugin has required parameters (" +
+                   join(required) + "); expected a controller that runs with its defaults, such as uncontrolled");
+      }
+    }
+    toml::table c;
+    c.insert("enabled", sc.counterfactual.enabled);
+    c.insert("controller", name);
+    resolved.insert_or_assign("counterfactual", std::move(c));
+  }
 
   // [output]
   const toml::table* out = &empty_table;
   if (root.get("output")) out = &r.table(root, "output", "the scenario");
-  r.check_keys(*out, "[output]", {"dir", "timeseries", "record_every"});
+  r.check_keys(*out, "[output]", {"dir", "timeseries", "record_every", "lcm_log"});
   std::string def_dir = (fs::path("runs") / sc.name).string();
   sc.output.dir = r.string(*out, "dir", "output", &def_dir);
   if (!o.output_dir.empty()) sc.output.dir = o.output_dir;
   sc.output.timeseries = r.boolean(*out, "timeseries", "output", true);
   sc.output.record_every = static_cast<int>(r.integer(*out, "record_every", "output", &one, 1, 1000000));
+  sc.output.lcm_log = r.boolean(*out, "lcm_log", "output", true);
+  {
+    toml::table ot;
+    ot.insert("dir", sc.output.dir.string());
+    ot.insert("timeseries", sc.output.timeseries);
+    ot.insert("record_every", static_cast<std::int64_t>(sc.output.record_every));
+    ot.insert("lcm_log", sc.output.lcm_log);
+    resolved.insert_or_assign("output", std::move(ot));
+  }
+  if (!sc.data_path.empty()) {
+    toml::array dp;
+    for (const fs::path& d : sc.data_path) dp.push_back(d.string());
+    resolved.insert_or_assign("data_path", dp);
+  }
 
   if (!sc.plugin_path.empty()) {
     toml::array pp;

@@ -706,11 +706,12 @@ RunSummary Simulation::run(const RunOptions& options) {
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };
   std::unique_ptr<Simulation> nc;
   nlohmann::ordered_json nc_section;
+  const bool counterfactual = options.no_control_counterfactual && m.sc.counterfactual.enabled;
   std::string last_metrics;
   auto write_metrics = [&](const std::string& status, const std::string& error) {
     if (!m.outputs) return;
     const fs::path p = m.sc.output.dir / "metrics.json";
-    const bool have_nc = status == "finished" && options.no_control_counterfactual;
+    const bool have_nc = status == "finished" && counterfactual;
     last_metrics = m.metrics_json(status, error, wall(), have_nc ? &nc_section : nullptr).dump(2);
     if (status == "finished") m.write_report(last_metrics, nc ? nc->impl_.get() : (have_nc ? &m : nullptr));
     std::ofstream f(p);  // last: a finished metrics.json means a complete run directory
@@ -722,15 +723,15 @@ RunSummary Simulation::run(const RunOptions& options) {
     m.loop(options.progress);
     if (m.rec) m.rec->close();
     if (m.events) m.events->close();
-    if (options.no_control_counterfactual) {
-      if (m.sc.controller.library->name() == "uncontrolled") {
-        nc_section = m.section();
+    if (counterfactual) {
+      if (m.sc.controller.library->file() == m.sc.counterfactual.controller->file()) {
+        nc_section = m.section();  // the run is its own counterfactual
       } else {
         // The paper's "without control": the same traces, BESS idle, EVs charging as they request.
         Scenario s = m.sc;
-        PluginHost host(s.plugin_path);
-        s.controller.library = host.find(PluginKind::Controller, "uncontrolled");
-        s.controller.params = ParamSet("no_control (plugin uncontrolled)");
+        s.controller.library = s.counterfactual.controller;
+        s.controller.params = parse_plugin_params(*s.controller.library, "", "[counterfactual] (plugin " +
+                                                                              s.controller.library->name() + ")");
         nc = std::make_unique<Simulation>(s);
         nc->impl_->replay_plans = &m.day_plans;  // the same plans, whatever the planner
         nc->impl_->begin(false);
@@ -738,7 +739,7 @@ RunSummary Simulation::run(const RunOptions& options) {
         nc_section = nc->impl_->section();
       }
     }
-    if (m.outputs) m.write_tracking(nc ? nc->impl_.get() : (options.no_control_counterfactual ? &m : nullptr));
+    if (m.outputs) m.write_tracking(nc ? nc->impl_.get() : (counterfactual ? &m : nullptr));
   } catch (const std::exception& e) {
     try {
       if (m.rec) m.rec->close();
@@ -766,7 +767,7 @@ RunSummary Simulation::run(const RunOptions& options) {
   s.clippings = m.clippings;
   s.metrics_json = m.outputs ? last_metrics
                              : m.metrics_json("finished", "", s.wall_s,
-                                              options.no_control_counterfactual ? &nc_section : nullptr).dump(2);
+                                              counterfactual ? &nc_section : nullptr).dump(2);
   return s;
 }
 

@@ -129,7 +129,7 @@ bool plausible_run_start(const void* data, std::size_t len) {
   std::int32_t n = 0;
   if (!w.skip(16) || !w.str() || !w.skip(8 + 4 + 4 + 8 + 8 + 8 + 4) || !w.count(n)) return false;
   for (std::int32_t i = 0; i < n; ++i) {
-    if (!w.str() || !w.str() || !w.str() || !w.str()) return false;
+    if (!w.str() || !w.str() || !w.str() || !w.str() || !w.str()) return false;  // device_info_t: name, role, plugin, bus, phases
   }
   if (!w.count(n)) return false;
   for (std::int32_t i = 0; i < n; ++i) {

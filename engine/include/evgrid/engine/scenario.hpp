@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,14 @@ struct OutputSpec {
   std::filesystem::path dir;             ///< run directory (relative to the working directory)
   bool timeseries = true;                ///< write timeseries.csv
   int record_every = 1;                  ///< write every Nth physics step
+  bool lcm_log = true;                   ///< `evgrid run` writes run.lcmlog (every message)
+};
+
+/// [counterfactual]: the paper's "without control" run beside the controlled one (metrics.json
+/// "no_control", the improvement factors), on the same scenario and the controlled run's plans.
+struct CounterfactualSpec {
+  bool enabled = true;                   ///< off for studies that have an uncontrolled arm
+  std::shared_ptr<PluginLibrary> controller;  ///< default: `uncontrolled` (run with its defaults)
 };
 
 struct Scenario {
@@ -83,8 +92,13 @@ struct Scenario {
   PluginRef planner;
   PluginRef estimator;
   PluginRef controller;
+  CounterfactualSpec counterfactual;
   OutputSpec output;
-  std::vector<std::filesystem::path> plugin_path;  ///< absolute
+  std::vector<std::filesystem::path> plugin_path;  ///< absolute: --plugin-path, then plugin_path
+  /// Folders where relative file paths not found beside the scenario are looked for, in order
+  /// (absolute): the scenario's data_path, then EVGRID_DATA_PATH. The installed data folder
+  /// (<dir of evgrid>/../share/evgrid) is searched last and is not listed here.
+  std::vector<std::filesystem::path> data_path;
   /// The scenario with every default filled in, as TOML: written to the run directory.
   std::string resolved_toml;
 
@@ -93,9 +107,25 @@ struct Scenario {
   int ctrl_per_period() const { return static_cast<int>(dispatch_period_s / dt_ctrl_s + 0.5); }
 };
 
+/// What the command line changes in a scenario (`evgrid run|validate`), applied to the file's
+/// TOML before anything is validated, so that every value goes through the same checks. Errors
+/// about an overridden value name the argument ("--set KEY=VALUE: ...") instead of FILE:LINE.
 struct ScenarioOverrides {
   std::filesystem::path output_dir;      ///< replaces [output] dir when not empty
-  std::string controller;                ///< replaces [controller] plugin (its params dropped)
+  /// --controller NAME: the same plugin as the scenario's keeps the [controller] table (its
+  /// parameters); another plugin replaces the table by {plugin = NAME}, so the old plugin's
+  /// parameters are not passed to it (give the new one's with --set controller.KEY=VALUE; keys
+  /// it does not declare are refused).
+  std::string controller;
+  /// --set KEY=VALUE, in order, after --controller: a dotted key into the scenario's tables
+  /// (days=2, controller.backend=clp, devices.bess1.capacity_kwh=500, output.lcm_log=false);
+  /// VALUE is a TOML value, and any other text is a string (also where the key expects a string:
+  /// devices.x.bus=650 is the bus "650"). Missing tables are created; array elements cannot be
+  /// set. A relative path in VALUE is relative to the working directory.
+  std::vector<std::string> set;
+  std::optional<std::uint64_t> seed;     ///< --seed N: the scenario's seed (last)
+  /// --plugin-path DIR: searched before the scenario's plugin_path. Must exist.
+  std::vector<std::filesystem::path> plugin_path;
 };
 
 /// Validates the parameters of one plugin given as the body of a TOML table (e.g.
