@@ -47,4 +47,5 @@ add_subdirectory(lcm)
 add_test(NAME evgrid_sdk_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sdk-work
           ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
-set_tests_properties(evgrid_sdk_end_to_end PROPERTIES LABELS "integration;sdk" PROCESSORS 2 TIMEOUT 600)
+set_tests_properties(evgrid_sdk_end_to_end PROPERTIES LABELS "integration;sdk" PROCESSORS 2 TIMEOUT 600
+  ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER};CC=${CMAKE_C_COMPILER}")

@@ -5,7 +5,7 @@
 # (find_package(evgrid)), built with warnings as errors, and its own tests run (its plugin in its
 # scenario, metrics.json "finished"); what each run shows of its plugin is checked, and that
 # `evgrid new` refuses a bad NAME and a non-empty folder.
-#   sdk_test.sh BUILD WORK [CMAKE] [CTEST]
+#   sdk_test.sh BUILD WORK [CMAKE] [CTEST]      (compilers: CXX, CC, as for CMake)
 set -u
 BUILD=$1
 WORK=$2
@@ -62,10 +62,11 @@ bad_hdr=""
 nhdr=0
 while IFS= read -r h; do
   nhdr=$((nhdr + 1))
-  g++ -std=c++20 -fsyntax-only -I "$P/include" -x c++ "$h" 2>> headers.log || bad_hdr="$bad_hdr ${h#$P/include/}"
+  echo "#include <${h#$P/include/}>" | "${CXX:-c++}" -std=c++20 -fsyntax-only -I "$P/include" -x c++ - 2>> headers.log \
+    || bad_hdr="$bad_hdr ${h#$P/include/}"
 done < <(find "$P/include" -name '*.hpp' -o -name '*.h' | sort)
 check "$nhdr installed headers compile on their own:$bad_hdr" "[ $nhdr -ge 10 ] && [ -z '$bad_hdr' ]"
-check "plugin.h is C" "gcc -fsyntax-only -x c -I '$P/include' '$P/include/evgrid/plugin.h'"
+check "plugin.h is C" "echo '#include <evgrid/plugin.h>' | '${CC:-cc}' -fsyntax-only -x c -I '$P/include' -"
 
 "$E" plugins > plugins.txt 2> plugins.err
 check "the installed evgrid lists its own plugins" "grep -Eq '^device/storage +bess ' plugins.txt"
@@ -99,6 +100,8 @@ message("${v}")
 EOF
 json_get() { local f=$1; shift; "$CMAKE" -DF="$f" -DK="$*" -P json_get.cmake 2>&1; }
 
+# A parameter each template declares.
+declare -A param=([controller]=gain [forecaster]=alpha [device]=p_rated_kw [estimator]=alpha [planner]=soc_target)
 for kind in controller forecaster device estimator planner; do
   name="my_$kind"
   dir="$WORK/$name"
@@ -121,7 +124,7 @@ for kind in controller forecaster device estimator planner; do
   "$E" plugins --plugin-path "$dir/build/plugins" > "$dir/plugins.txt" 2>&1
   check "$kind: evgrid plugins --plugin-path lists it" "grep -Eq '^${kind}(/[a-z_]+)? +${name} +1\.0\.0 ' '$dir/plugins.txt'"
   "$E" plugins --describe "$name" --plugin-path "$dir/build/plugins" > "$dir/describe.txt" 2>&1
-  check "$kind: evgrid plugins --describe prints its parameters" "[ \$(grep -c 'default' '$dir/describe.txt') -ge 1 ]"
+  check "$kind: evgrid plugins --describe prints its parameter ${param[$kind]}" "grep -q '^ *${param[$kind]} .*default' '$dir/describe.txt'"
 done
 
 # What each run shows of its plugin.
@@ -139,7 +142,7 @@ check "device: the thermostat switches the element on and off" \
   "[ -n '$col' ] && awk -F, -v c='$col' 'NR > 1 { if (\$c == 0) off = 1; else if (\$c == 3) on = 1 } END { exit !(on && off) }' '$run/timeseries.csv'"
 
 run="$WORK/my_planner/build/test-run"
-check "planner: its event is in events.csv" "grep -q ',planner,plan,day 0: base 12.000 kW, batteries +' '$run/events.csv'"
+check "planner: its event is in events.csv" "grep -q ',planner,plan,\"day 0: base 12.000 kW, batteries +0.219 kW' '$run/events.csv'"
 # p_base_kw 12 and 5 kWh (SoC 0.5 to 0.6 of 50 kWh) drawn at 0.95 over 24 h: 12.219 kW.
 check "planner: its plan is the dispatch of every period (12.219 kW)" \
   "awk -F, 'NR > 1 { n++; if (\$2 < 12.2192 || \$2 > 12.2194) bad++ } END { exit !(n == 288 && !bad) }' '$run/tracking_errors.csv'"

@@ -195,7 +195,7 @@ class @Class@ final : public evgrid::Controller {
   static std::vector<evgrid::ParamSpec> parameters() {
     namespace p = evgrid::param;
     return {
-        p::number("gain", "1", 0.5, 0.0, 1.0,
+        p::number("gain", "1", 0.8, 0.0, 1.0,
                   "Share of the GCP tracking error the batteries correct per control step."),
         p::number("deadband_kw", "kW", 0.0, 0.0, 1e6,
                   "A tracking error smaller than this is left alone."),
@@ -252,7 +252,7 @@ EVGRID_PLUGIN(@Class@, controller, "@name@", "1.0.0",
 constexpr const char* kControllerScenario = R"TEMPLATE(
 [controller]
 plugin = "@name@"
-gain = 0.5
+gain = 0.8
 )TEMPLATE";
 
 constexpr const char* kControllerUsage = R"TEMPLATE(The scenario names it as its controller; it controls every device whose plugin declares the role
@@ -260,12 +260,12 @@ constexpr const char* kControllerUsage = R"TEMPLATE(The scenario names it as its
 
     [controller]
     plugin = "@name@"
-    gain = 0.5
+    gain = 0.8
 )TEMPLATE";
 
 constexpr const char* kControllerParams = R"TEMPLATE(| name | unit | default | range | meaning |
 |---|---|---|---|---|
-| `gain` | 1 | 0.5 | [0, 1] | share of the GCP tracking error the batteries correct per control step |
+| `gain` | 1 | 0.8 | [0, 1] | share of the GCP tracking error the batteries correct per control step |
 | `deadband_kw` | kW | 0 | [0, 1e6] | a tracking error smaller than this is left alone |
 )TEMPLATE";
 
