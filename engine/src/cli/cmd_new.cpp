@@ -209,38 +209,36 @@ class @Class@ final : public evgrid::Controller {
     double error_kw = in.grid->gcp_p_kw - in.p_disp_kw;
     if (std::abs(error_kw) <= deadband_kw_) error_kw = 0.0;
 
-    // The batteries' control points that accept an active-power setpoint.
-    points_.clear();
+    // The batteries' control points that accept an active-power setpoint, and their ranges.
+    auto is_battery_point = [&](std::size_t d, std::size_t i) {
+      return in.devices[d].role == evgrid::DeviceRole::Storage && in.status[d][i].controllable_p;
+    };
     double range_kw = 0.0;
+    int points = 0;
     for (std::size_t d = 0; d < in.devices.size(); ++d) {
-      if (in.devices[d].role != evgrid::DeviceRole::Storage) continue;
       for (std::size_t i = 0; i < in.status[d].size(); ++i) {
-        const evgrid::PointStatus& s = in.status[d][i];
-        if (!s.controllable_p) continue;
-        points_.push_back({d, i});
-        range_kw += s.p_max_kw - s.p_min_kw;
+        if (!is_battery_point(d, i)) continue;
+        range_kw += in.status[d][i].p_max_kw - in.status[d][i].p_min_kw;
+        ++points;
       }
     }
-    if (points_.empty()) return;  // no battery: every setpoint stays NaN
+    if (points == 0) return;  // no battery: every setpoint stays NaN
 
+    // Each takes a share of the change in proportion to its range (equal shares if none has one).
     const double change_kw = -gain_ * error_kw;
-    for (const Point& pt : points_) {
-      const evgrid::PointStatus& s = in.status[pt.device][pt.index];
-      const double share = range_kw > 0.0 ? (s.p_max_kw - s.p_min_kw) / range_kw
-                                          : 1.0 / static_cast<double>(points_.size());
-      out.setpoints[pt.device][pt.index].p_kw =
-          std::clamp(s.p_kw + share * change_kw, s.p_min_kw, s.p_max_kw);
+    for (std::size_t d = 0; d < in.devices.size(); ++d) {
+      for (std::size_t i = 0; i < in.status[d].size(); ++i) {
+        if (!is_battery_point(d, i)) continue;
+        const evgrid::PointStatus& s = in.status[d][i];
+        const double share = range_kw > 0.0 ? (s.p_max_kw - s.p_min_kw) / range_kw : 1.0 / points;
+        out.setpoints[d][i].p_kw = std::clamp(s.p_kw + share * change_kw, s.p_min_kw, s.p_max_kw);
+      }
     }
   }
 
  private:
-  struct Point {
-    std::size_t device;  // index into in.devices / in.status / out.setpoints
-    std::size_t index;   // the device's control point
-  };
   double gain_;
   double deadband_kw_;
-  std::vector<Point> points_;  // kept between steps to avoid an allocation every step
 };
 
 }  // namespace
