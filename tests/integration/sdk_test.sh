@@ -150,6 +150,14 @@ check "planner: its plan is the dispatch of every period (12.219 kW)" \
 EVGRID_PLUGIN_PATH="$WORK/my_estimator/build/plugins" "$E" plugins > env_plugins.txt 2>&1
 check "EVGRID_PLUGIN_PATH: evgrid plugins lists the estimator" "grep -Eq '^estimator +my_estimator ' env_plugins.txt"
 
+# The build tree's evgrid finds the data the same way (<build>/share/evgrid, links to the sources).
+check "the build tree has share/evgrid/{grids,traces,scenarios}" \
+  "[ -L '$BUILD/share/evgrid/grids' ] && [ -f '$BUILD/share/evgrid/traces/default/office_load.csv' ] && [ -f '$BUILD/share/evgrid/scenarios/default.toml' ]"
+"$BUILD/bin/evgrid" run "$WORK/my_device/test/my_device.toml" --plugin-path "$WORK/my_device/build/plugins" \
+  -o build-tree-run -q > build_tree_run.log 2>&1
+check "the build tree's evgrid runs a scenario outside the tree with the shipped traces" \
+  "grep -q '\"status\": \"finished\"' build-tree-run/metrics.json" || cat build_tree_run.log
+
 # A plugin installed into evgrid's own prefix is found without any path.
 "$CMAKE" --install "$WORK/my_forecaster/build" --prefix "$P" > install_plugin.log 2>&1
 check "the forecaster installs into the prefix" "[ -f '$P/lib/evgrid/plugins/evgrid_forecaster_my_forecaster.so' ]"

@@ -815,6 +815,7 @@ void register_new_command(CLI::App& app) {
       std::printf("(this evgrid is not an installed one: install it first, e.g. "
                   "cmake --install build/release --prefix <evgrid prefix>)\n");
 
+    std::fflush(stdout);
     // A plugin of the same name elsewhere on the search path would be shadowed by this one when
     // its folder comes first (--plugin-path), and would shadow it otherwise.
     try {
