@@ -68,6 +68,9 @@ done < <(find "$P/include" -name '*.hpp' -o -name '*.h' | sort)
 check "$nhdr installed headers compile on their own:$bad_hdr" "[ $nhdr -ge 10 ] && [ -z '$bad_hdr' ]"
 check "plugin.h is C" "echo '#include <evgrid/plugin.h>' | '${CC:-cc}' -fsyntax-only -x c -I '$P/include' -"
 
+api=$(sed -n 's/^set(EVGRID_PLUGIN_API_VERSION \([0-9][0-9]*\))$/\1/p' "$P/lib/cmake/evgrid/evgridConfig.cmake")
+check "the package's EVGRID_PLUGIN_API_VERSION ($api) is the installed evgrid's" \
+  "[ -n '$api' ] && '$E' --version | grep -q '(plugin API $api)\$'"
 "$E" plugins > plugins.txt 2> plugins.err
 check "the installed evgrid lists its own plugins" "grep -Eq '^device/storage +bess ' plugins.txt"
 for sc in "$P"/share/evgrid/scenarios/*.toml; do
@@ -116,7 +119,7 @@ for kind in controller forecaster device estimator planner; do
   so="$dir/build/plugins/evgrid_${kind}_${name}.so"
   check "$kind: built $so" "[ -f '$so' ]"
   check "$kind: the plugin exports its entry point only" \
-    "[ \"\$(nm -D --defined-only '$so' | grep -c ' evgrid_plugin_entry_v')\" -eq 1 ] && ! nm -D --defined-only '$so' | grep -q ' _ZN[0-9]*evgrid'"
+    "[ \"\$(nm -D --defined-only '$so' | grep -c ' evgrid_plugin_entry_v$api\$')\" -eq 1 ] && ! nm -D --defined-only '$so' | grep -q ' _ZN[0-9]*evgrid'"
   (cd "$dir/build" && "$CTEST" --output-on-failure > ../ctest.log 2>&1)
   check "$kind: its ctest passes" "[ $? -eq 0 ]" || cat "$dir/ctest.log"
   check "$kind: its ctest ran the run and the finished check" \

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string>
 
 #include "cmd_calibrate.hpp"
 #include "cmd_loadflow.hpp"
@@ -9,11 +10,14 @@
 #include "cmd_sensitivities.hpp"
 #include "cmd_traffic.hpp"
 #include "commands.hpp"
+#include "evgrid/plugin.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"evgrid: a testbed for grid-aware control of EV charging stations and batteries"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "evgrid 0.1.0 (plugin API 1)");
+  // EVGRID_VERSION: the project version (engine/src/cli/CMakeLists.txt).
+  app.set_version_flag("--version", std::string("evgrid ") + EVGRID_VERSION + " (plugin API " +
+                                        std::to_string(EVGRID_PLUGIN_API_VERSION) + ")");
   evgrid::cli::register_run_command(app);
   evgrid::cli::register_validate_command(app);
   evgrid::cli::register_plugins_command(app);
