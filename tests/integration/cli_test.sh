@@ -34,6 +34,19 @@ check "no run directory is made for a bad scenario" "[ ! -e '$WORK/bad' ]"
 "$EVGRID" validate scenarios/default.toml > /dev/null
 check "validate accepts the default scenario" "[ $? -eq 0 ]"
 
+# Command-line overrides (docs/scenarios.md, "Overrides").
+"$EVGRID" validate scenarios/default.toml --seed 42 --set days=1 > "$WORK/val.txt"
+check "validate --seed applies the seed" "grep -q 'seed 42)' '$WORK/val.txt'"
+"$EVGRID" validate scenarios/default.toml --set controller.nothing=1 > /dev/null 2> "$WORK/set.err"
+check "a bad --set exits 2" "[ $? -eq 2 ]"
+check "a bad --set is reported at the argument" "grep -q '^evgrid: --set controller.nothing=1: unknown key' '$WORK/set.err'"
+"$EVGRID" run scenarios/default.toml -q -o "$WORK/nolog" --set output.lcm_log=false --set counterfactual.enabled=false
+check "run with --set output.lcm_log=false writes no LCM log" "[ -e '$WORK/nolog/metrics.json' ] && [ ! -e '$WORK/nolog/run.lcmlog' ]"
+check "run with counterfactual.enabled=false has no no_control section" "! grep -q no_control '$WORK/nolog/metrics.json'"
+check "the resolved scenario records the overrides" "grep -q 'lcm_log = false' '$WORK/nolog/scenario.toml'"
+"$EVGRID" run scenarios/default.toml -q -o "$WORK/nope" --plugin-path /no/such/plugins 2> "$WORK/pp.err"
+check "a missing --plugin-path is an error" "grep -q 'plugin-path /no/such/plugins: directory /no/such/plugins does not exist' '$WORK/pp.err'"
+
 # evgrid plan: the robust BESS offset (docs/planning.md) and its errors.
 plan_err() {  # plan_err NAME EXPECTED_RC PATTERN ARGS...
   local name=$1 want=$2 pat=$3; shift 3

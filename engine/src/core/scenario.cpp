@@ -263,9 +263,9 @@ void apply_override(Reader& r, toml::table& root, const std::string& key_value, 
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     path += (path.empty() ? "" : ".") + parts[i];
     toml::node* n = t->get(parts[i]);
-    if (n == nullptr) {
-      t->insert(parts[i], toml::table{});
-      n = t->get(parts[i]);
+    if (n == nullptr) {  // a table the file does not have, e.g. --set counterfactual.enabled=false
+      toml::table parsed = toml::parse("v = {}", source);
+      n = move_value_into(*t, parts[i], parsed);
     }
     if (!n->is_table()) bad(path + " is " + type_of(*n) + ", not a table; expected a key inside a table");
     t = n->as_table();
@@ -875,8 +875,10 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     resolved.insert_or_assign("plugin_path", pp);
   }
   std::ostringstream os;
+  // Floats with 15 significant digits: 0.95 stays 0.95 (every value a user types round-trips).
   os << "# Resolved scenario: " << file.string() << "\n# every default filled in by evgrid\n"
-     << resolved << "\n";
+     << toml::toml_formatter{resolved, toml::toml_formatter::default_flags | toml::format_flags::relaxed_float_precision}
+     << "\n";
   sc.resolved_toml = os.str();
   return sc;
 }
