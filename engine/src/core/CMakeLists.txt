@@ -7,6 +7,9 @@ add_library(evgrid SHARED
   copper_plate.cpp
   recorder.cpp
   simulation.cpp
+  actuation.cpp
+  metrics.cpp
+  run_files.cpp
   pv_params.cpp
   report.cpp)
 add_library(evgrid::evgrid ALIAS evgrid)

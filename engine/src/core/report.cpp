@@ -103,6 +103,7 @@ std::string svg(const ReportPlot& pl) {
 
 #include <nlohmann/json.hpp>
 
+#include "evgrid/engine/scenario.hpp"
 #include "evgrid/engine/simulation.hpp"
 
 namespace evgrid {
@@ -160,6 +161,77 @@ void write_html_report(const std::filesystem::path& file, const std::string& tit
   std::ofstream f(file, std::ios::binary);
   f << h;
   if (!f) throw RunError("cannot write " + file.string());
+}
+
+void ReportObserver::on_start(const RunStart& s) {
+  devices_.assign(s.devices.begin(), s.devices.end());
+  start_s_ = s.scenario->start_s;
+  period_s_ = s.scenario->dispatch_period_s;
+  pending_ = false;
+  t_h_.clear();
+  p_.assign(devices_.size(), {});
+  soc_.assign(devices_.size(), {});
+  last_p_.assign(devices_.size(), 0.0);
+}
+
+void ReportObserver::push_power() {
+  if (!pending_) return;
+  for (std::size_t d = 0; d < devices_.size(); ++d) p_[d].push_back(last_p_[d]);
+  pending_ = false;
+}
+
+void ReportObserver::on_control_step(const ControlStepRecord& r) {
+  push_power();  // the previous control step's power, at its last physics step
+  t_h_.push_back((r.t_s - start_s_) / 3600.0);
+  for (std::size_t d = 0; d < devices_.size(); ++d) {
+    const auto& st = r.measured->devices[d];
+    soc_[d].push_back(st.size() == 1 ? st[0].soc : kNaN);
+  }
+  pending_ = true;
+}
+
+void ReportObserver::on_physics_state(const PhysicsState& s) {
+  for (std::size_t d = 0; d < devices_.size() && d < s.devices.size(); ++d) last_p_[d] = s.devices[d].p_total_kw();
+}
+
+void ReportObserver::on_end(const RunEnd&) { push_power(); }
+
+void ReportObserver::write(const std::filesystem::path& file, const std::string& title, const std::string& controller_name,
+                           const std::string& metrics_text, const MetricsObserver& run,
+                           const MetricsObserver* nc) const {
+  std::vector<ReportPlot> plots;
+  const MetricsObserver::Periods& pr = run.periods();
+  ReportPlot gcp{"GCP power against the dispatch plan (5-minute means)", "hours since start", "kW", {}, false};
+  std::vector<double> th;
+  for (std::size_t y = 0; y < pr.mean.size(); ++y) th.push_back((static_cast<double>(y) + 0.5) * period_s_ / 3600.0);
+  gcp.series.push_back({"dispatch plan", th, pr.disp});
+  gcp.series.push_back({controller_name, th, pr.mean});
+  if (nc && nc != &run) gcp.series.push_back({"no control", th, nc->periods().mean});
+  plots.push_back(gcp);
+  ReportPlot cdf{"CDF of the absolute 5-minute tracking error", "|error|, kW", "probability", {}, false};
+  auto add_cdf = [&](const std::string& name, std::vector<double> e) {
+    for (double& x : e) x = std::fabs(x);
+    std::sort(e.begin(), e.end());
+    std::vector<double> p;
+    for (std::size_t i = 0; i < e.size(); ++i) p.push_back(static_cast<double>(i + 1) / static_cast<double>(e.size()));
+    cdf.series.push_back({name, e, p});
+  };
+  add_cdf(controller_name, pr.error);
+  if (nc && nc != &run) add_cdf("no control", nc->periods().error);
+  plots.push_back(cdf);
+  ReportPlot soc{"State of charge", "hours since start", "SoC", {}, false};
+  ReportPlot ev{"Charging stations", "hours since start", "kW", {}, false};
+  ReportPlot bess{"Batteries", "hours since start", "kW", {}, false};
+  ReportPlot other{"PV and loads", "hours since start", "kW (load convention)", {}, false};
+  for (std::size_t d = 0; d < devices_.size(); ++d) {
+    const DeviceRole role = devices_[d].role;
+    ReportPlot& pl = role == DeviceRole::EvCharging ? ev : role == DeviceRole::Storage ? bess : other;
+    pl.series.push_back({devices_[d].name, t_h_, p_[d]});
+    if (role == DeviceRole::Storage) soc.series.push_back({devices_[d].name, t_h_, soc_[d]});
+  }
+  for (const ReportPlot* p : {&bess, &soc, &ev, &other})
+    if (!p->series.empty()) plots.push_back(*p);
+  write_html_report(file, title, metrics_table(metrics_text), plots);
 }
 
 }  // namespace evgrid
