@@ -3,6 +3,8 @@
 set(EVGRID_TEST_PLUGIN_DIR "${CMAKE_BINARY_DIR}/test-plugins")
 evgrid_add_plugin(test_battery KIND device SOURCES plugins/test_battery.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
 evgrid_add_plugin(test_setpoint KIND controller SOURCES plugins/test_setpoint.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
+# The worked controller of docs/plugins.md, built and run so that the guide's example works.
+evgrid_add_plugin(tracker KIND controller SOURCES ${PROJECT_SOURCE_DIR}/docs/examples/tracker.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
 # A second battery plugin whose library is not named evgrid_<kind>_<name>.so: the host finds it
 # by its entry point.
 add_library(evgrid_test_acme_storage MODULE plugins/acme_storage.cpp)
@@ -24,7 +26,7 @@ target_compile_definitions(evgrid_integration_tests PRIVATE
   EVGRID_TEST_PLUGIN_DIR="${EVGRID_TEST_PLUGIN_DIR}"
   EVGRID_TEST_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins-bad")
 add_dependencies(evgrid_integration_tests evgrid_cli
-  evgrid_device_test_battery evgrid_controller_test_setpoint evgrid_test_acme_storage
+  evgrid_device_test_battery evgrid_controller_test_setpoint evgrid_test_acme_storage evgrid_controller_tracker
   evgrid_test_bad_api_version evgrid_test_bad_struct_size evgrid_test_no_entry)
 
 # The command line end to end: plugins listed, default scenario run, bad scenarios refused.

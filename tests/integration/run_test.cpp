@@ -426,3 +426,24 @@ TEST(Run, ABatteryPluginOfAnotherNameIsCountedAndControlledByItsRole) {
   // Its channel is recorded, by name.
   EXPECT_NE(slurp(out / "timeseries.csv").find(",store.soc"), std::string::npos);
 }
+
+TEST(Run, TheWorkedControllerOfThePluginGuideTracksThePlan) {
+  fs::path out = temp_dir("tracker");
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  o.controller = "tracker";
+  o.plugin_path = {EVGRID_TEST_PLUGIN_DIR};
+  o.set = {"output.lcm_log=false"};
+  evgrid::Simulation sim(evgrid::load_scenario(kSrc / "scenarios/ell-day1.toml", o));
+  sim.run();
+  nlohmann::json m = metrics(out);
+  ASSERT_EQ(m["status"], "finished");
+  // The batteries track the plan (persistence of the rest and no look-ahead: at least three times
+  // better than no control, far from rt_mpc; on ELL day 1 the batteries saturate at SoC 0.9 in
+  // the evening), and the EVs get their energy.
+  const double rmse = m["controller"]["tracking"]["rmse_kw"], rmse_nc = m["no_control"]["tracking"]["rmse_kw"];
+  EXPECT_LT(rmse, rmse_nc / 3.0) << rmse << " vs " << rmse_nc;
+  EXPECT_GT(m["controller"]["bess"]["throughput_kwh"].get<double>(), 100.0);
+  EXPECT_GE(m["controller"]["ev"]["target_met"].get<int>(), m["no_control"]["ev"]["target_met"].get<int>() - 1);
+  EXPECT_EQ(m["controller"]["grid"]["voltage_violations"], 0);
+}
