@@ -39,8 +39,9 @@ class RtMpc final : public evgrid::Controller {
         p::string("backend", "ipopt", "ipopt|clp",
                   "LP solver: ipopt (interior point, the paper's) or clp (dual simplex, warm-started)."),
         p::string("controlled", "bess+evcs", "bess+evcs|bess|evcs",
-                  "Device kinds the MPC sets: bess+evcs (the paper's days 1 and 2), bess (its four-day run: EVs "
-                  "charge as they request, forecast by persistence or a forecaster of the station) or evcs."),
+                  "Device roles the MPC sets: bess+evcs = every storage and EV-charging device (the paper's "
+                  "days 1 and 2), bess = storage only (its four-day run: EVs charge as they request, forecast by "
+                  "persistence or a forecaster of the station) or evcs = EV charging only; whatever their plugin."),
         p::number("w_disp", "1/kWh", 100.0, 0.0, 1e9,
                   "Weight of |dispatch energy error of the period| (incurred + anticipated), f_disp."),
         p::number("w_ev_soc", "1", 1.0, 0.0, 1e9,
