@@ -93,7 +93,9 @@ TEST(Overrides, BadSetValuesNameTheArgument) {
        }) {
     const std::string msg = error_of(kDay1, set({c.kv}));
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.kv << " gave: " << msg;
-    if (c.kv.find('[') == std::string::npos) EXPECT_EQ(msg.rfind("--set " + c.kv + ": ", 0), 0u) << msg;
+    if (c.kv.find('[') == std::string::npos) {
+      EXPECT_EQ(msg.rfind("--set " + c.kv + ": ", 0), 0u) << msg;
+    }
   }
 }
 
