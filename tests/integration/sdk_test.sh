@@ -128,6 +128,13 @@ for kind in controller forecaster device estimator planner; do
   check "$kind: evgrid plugins --plugin-path lists it" "grep -Eq '^${kind}(/[a-z_]+)? +${name} +1\.0\.0 ' '$dir/plugins.txt'"
   "$E" plugins --describe "$name" --plugin-path "$dir/build/plugins" > "$dir/describe.txt" 2>&1
   check "$kind: evgrid plugins --describe prints its parameter ${param[$kind]}" "grep -q '^ *${param[$kind]} .*default' '$dir/describe.txt'"
+  # The README's parameter table lists what the plugin declares, with the same defaults.
+  sed -n 's/^    \([a-z_][a-z0-9_]*\)  (.*)  default \([^ ]*\).*/\1 \2/p' "$dir/describe.txt" |
+    awk '{ printf "%s %g\n", $1, $2 }' | sort > "$dir/params_declared.txt"
+  sed -n 's/^| `\([a-z_][a-z0-9_]*\)` | [^|]* | \([^ ]*\) |.*/\1 \2/p' "$dir/README.md" |
+    awk '{ printf "%s %g\n", $1, $2 }' | sort > "$dir/params_readme.txt"
+  check "$kind: README.md lists its parameters and defaults as declared ($(tr '\n' ' ' < "$dir/params_declared.txt"))" \
+    "[ -s '$dir/params_declared.txt' ] && cmp -s '$dir/params_declared.txt' '$dir/params_readme.txt'"
 done
 
 # What each run shows of its plugin.
