@@ -357,9 +357,7 @@ TEST(Run, GridLoadsFollowTheirLoadShapes) {
   };
   replace("model = \"copper_plate\"", "model = \"file\"\nfile = \"" + (dir / "grid.toml").string() + "\"\ntaps = \"fixed\"");
   replace("[devices.office]\nplugin = \"load\"", "[devices.office]\nplugin = \"load\"\nbus = \"B01\"");
-  for (const char* rel : {"../traces/default/office_load.csv", "../traces/default/dispatch_plan.csv"}) {
-    replace(rel, (kSrc / "scenarios" / rel).lexically_normal().string());
-  }
+  // The traces ("traces/default/...") are found in the data folder from the temporary folder too.
   fs::path f = write_scenario("loadshape", sc_text);
   fs::path out = temp_dir("loadshape");
   evgrid::ScenarioOverrides o;

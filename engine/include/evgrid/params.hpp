@@ -63,6 +63,7 @@ ParamSpec boolean(std::string name, bool def, std::string doc);
 ParamSpec string(std::string name, std::string def, std::string choices, std::string doc);
 ParamSpec required_string(std::string name, std::string choices, std::string doc);
 ParamSpec path(std::string name, std::string doc);          ///< required file path
+ParamSpec optional_path(std::string name, std::string doc); ///< file path, "" = none
 ParamSpec trace(std::string name, std::string doc);         ///< required trace name
 ParamSpec optional_trace(std::string name, std::string doc);///< trace name, "" = none
 ParamSpec numbers(std::string name, std::string unit, std::string def, double min, double max,

@@ -68,6 +68,9 @@ ParamSpec required_string(std::string name, std::string choices, std::string doc
 ParamSpec path(std::string name, std::string doc) {
   return {std::move(name), ParamType::Path, "", "", -HUGE_VAL, HUGE_VAL, "", std::move(doc), {}};
 }
+ParamSpec optional_path(std::string name, std::string doc) {
+  return {std::move(name), ParamType::Path, "", "\"\"", -HUGE_VAL, HUGE_VAL, "", std::move(doc), {}};
+}
 ParamSpec trace(std::string name, std::string doc) {
   return {std::move(name), ParamType::Trace, "", "", -HUGE_VAL, HUGE_VAL, "", std::move(doc), {}};
 }

@@ -7,9 +7,9 @@ namespace evgrid::models {
 std::vector<ParamSpec> pv_plant_params() {
   namespace p = evgrid::param;
   std::vector<ParamSpec> s = {
-      p::string("plant_file", "", "",
-                "Calibrated plant file (docs/pv.md), relative to the scenario; its values replace "
-                "the defaults, parameters given in the scenario replace its values."),
+      p::optional_path("plant_file",
+                       "Calibrated plant file (docs/pv.md), relative to the scenario or a data folder; its "
+                       "values replace the defaults, parameters given in the scenario replace its values."),
       p::number("latitude_deg", "deg", PvSite{}.latitude_deg, -90.0, 90.0, "Latitude, north positive."),
       p::number("longitude_deg", "deg", PvSite{}.longitude_deg, -180.0, 180.0, "Longitude, east positive."),
       p::number("altitude_m", "m", PvSite{}.altitude_m, -500.0, 9000.0,
@@ -24,16 +24,10 @@ std::vector<ParamSpec> pv_plant_params() {
 
 PvConfig pv_config_from_params(const ParamSet& ps) {
   PvPlantFile file;
-  const std::string& pf = ps.string("plant_file");
-  if (!pf.empty()) {
-    std::filesystem::path path(pf);
-    if (path.is_relative()) path = ps.location("plant_file").file.parent_path() / path;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      ps.fail("plant_file", "\"" + pf + "\": file not found (looked for " + path.lexically_normal().string() + ")");
-    }
-    file = read_pv_plant_file(path);
-  }
+  // The scenario loader resolved the path (beside the scenario, then the data folders) and
+  // checked that the file exists.
+  const std::filesystem::path path = ps.path("plant_file");
+  if (!path.empty()) file = read_pv_plant_file(path);
   auto pick = [&](const std::string& name, const std::string& file_key, double file_value) {
     return (!ps.given(name) && file.has(file_key)) ? file_value : ps.number(name);
   };

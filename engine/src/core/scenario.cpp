@@ -348,6 +348,7 @@ ParamSet::Value to_value(const Reader& r, const toml::node& n, const ParamSpec& 
       return v;
     }
     case ParamType::Path:
+      if (from_default && n.is_string() && n.as_string()->get().empty()) return std::string();  // optional: none
       return r.existing_file(n, where + "." + spec.name).string();
     case ParamType::Trace: {
       const std::string* text = r.as_text(n);
