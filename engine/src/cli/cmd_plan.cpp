@@ -80,13 +80,7 @@ class PeriodMeans final : public RunObserver {
 /// offset: each is created from its parameters and asked for its status at the run's start.
 std::vector<plan::Battery> scenario_batteries(const Scenario& sc) {
   std::vector<plan::Battery> out;
-  RunInfo run;
-  run.start_s = sc.start_s;
-  run.utc_offset_min = sc.utc_offset_min;
-  run.days = sc.days;
-  run.dt_phys_s = sc.dt_phys_s;
-  run.dt_ctrl_s = sc.dt_ctrl_s;
-  run.dispatch_period_s = sc.dispatch_period_s;
+  const RunInfo run = run_info_of(sc);
   for (const DeviceSpec& d : sc.devices) {
     if (d.ref.library->role() != DeviceRole::Storage) continue;
     auto dev = PluginHost::create<Device>(d.ref.library, d.ref.params);

@@ -128,12 +128,7 @@ void Simulation::Impl::setup() {
     o.time_column = t.time_column;
     traces.series_.emplace(t.name, io::read_timeseries_csv(t.file, o));
   }
-  info.start_s = sc.start_s;
-  info.utc_offset_min = sc.utc_offset_min;
-  info.days = sc.days;
-  info.dt_phys_s = sc.dt_phys_s;
-  info.dt_ctrl_s = sc.dt_ctrl_s;
-  info.dispatch_period_s = sc.dispatch_period_s;
+  info = run_info_of(sc);
   info.traces = &traces;
 
   auto with_seed = [&](const std::string& table) {
@@ -529,6 +524,17 @@ nlohmann::ordered_json Simulation::Impl::metrics_json(const std::string& status,
                  {"controller_p99_ms", cm.quantile(0.99)},
                  {"controller_max_ms", cm.max()}};
   return j;
+}
+
+RunInfo run_info_of(const Scenario& sc) {
+  RunInfo r;
+  r.start_s = sc.start_s;
+  r.utc_offset_min = sc.utc_offset_min;
+  r.days = sc.days;
+  r.dt_phys_s = sc.dt_phys_s;
+  r.dt_ctrl_s = sc.dt_ctrl_s;
+  r.dispatch_period_s = sc.dispatch_period_s;
+  return r;
 }
 
 Simulation::Simulation(const Scenario& scenario) : impl_(std::make_unique<Impl>(scenario)) {

@@ -64,6 +64,9 @@ struct RunSummary {
 /// control), from the text of metrics.json; printed by `evgrid run` and shown in report.html.
 std::vector<std::vector<std::string>> metrics_table(const std::string& metrics_json);
 
+/// The run's clock as every plugin instance is told it (RunInfo), without seed and traces.
+RunInfo run_info_of(const Scenario& sc);
+
 class Simulation {
  public:
   /// Loads traces, instantiates every plugin and the grid. Throws InputError / PluginError.
