@@ -43,10 +43,12 @@ Table read_csv(const fs::path& p) {
 
 // Runs scenarios/<name>.toml into a fresh temporary directory; returns its metrics.json (the
 // directory stays for the caller to read and remove).
-nlohmann::json run_scenario(const std::string& name, const fs::path& out, evgrid::Scenario* scenario = nullptr) {
+nlohmann::json run_scenario(const std::string& name, const fs::path& out, evgrid::Scenario* scenario = nullptr,
+                            const std::vector<std::string>& set = {}) {
   fs::remove_all(out);
   evgrid::ScenarioOverrides o;
   o.output_dir = out;
+  o.set = set;
   evgrid::Scenario sc = evgrid::load_scenario(fs::path(EVGRID_SOURCE_DIR) / "scenarios" / (name + ".toml"), o);
   if (scenario != nullptr) *scenario = sc;
   evgrid::Simulation sim(sc);
@@ -135,5 +137,34 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, EllScenario, ::testing::Values("ell-day1", "
                            std::replace(s.begin(), s.end(), '-', '_');
                            return s;
                          });
+
+// The information boundary: the controller's past dispatch error comes from the estimator, so
+// rt_mpc decides differently when only the measurement noise changes (and exactly as with the
+// ideal estimator when the noise is zero).
+TEST(EllInformation, RtMpcDecisionsChangeWithTheMeasurementNoiseOnly) {
+  const fs::path base = fs::temp_directory_path() / ("evgrid-test-noise-" + std::to_string(getpid()));
+  const std::vector<std::string> common = {"output.lcm_log=false", "counterfactual.enabled=false"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+  const nlohmann::json ideal = run_scenario("ell-day1", base / "ideal", nullptr, with({"estimator.plugin=ideal"}));
+  const nlohmann::json zero = run_scenario(
+      "ell-day1", base / "zero", nullptr,
+      with({"estimator.plugin=noisy", "estimator.p_std_kw=0", "estimator.q_std_kvar=0", "estimator.v_std_pu=0"}));
+  const nlohmann::json noisy = run_scenario("ell-day1", base / "noisy", nullptr,
+                                            with({"estimator.plugin=noisy", "estimator.p_std_kw=20"}));
+  for (const auto* m : {&ideal, &zero, &noisy}) ASSERT_EQ((*m)["status"], "finished");
+  EXPECT_EQ(ideal["controller"]["tracking"], zero["controller"]["tracking"]);
+  const double r_ideal = ideal["controller"]["tracking"]["rmse_kw"], r_noisy = noisy["controller"]["tracking"]["rmse_kw"];
+  EXPECT_GT(r_noisy, r_ideal * 1.5) << r_noisy << " vs " << r_ideal;
+  // The setpoints themselves differ: the batteries' power is another time series.
+  const Table a = read_csv(base / "ideal" / "timeseries.csv"), b = read_csv(base / "noisy" / "timeseries.csv");
+  const std::size_t c = a.col("bess1.p_kw");
+  double diff = 0;
+  for (std::size_t i = 0; i < a.rows.size(); ++i) diff = std::max(diff, std::fabs(a.rows[i][c] - b.rows[i][c]));
+  EXPECT_GT(diff, 1.0);
+  fs::remove_all(base);
+}
 
 }  // namespace

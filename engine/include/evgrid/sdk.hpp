@@ -274,8 +274,10 @@ struct ControllerInput {
   double p_disp_kw = 0.0;        ///< dispatch setpoint of the current period (kW, load conv.)
   std::span<const double> plan_kw;  ///< the whole day's plan; plan_kw[period_in_day] = p_disp_kw
   int period_in_day = 0;
-  /// Measured GCP power of each control step already elapsed in the current period (the
-  /// paper's p_meas_0,j for j = k_ .. k-1), kW. Empty at the period's first step.
+  /// The GCP power of each control step already elapsed in the current period as the estimator
+  /// saw it (GridState::gcp_p_kw of the estimates made at steps k_+1 .. k; the paper's
+  /// p_meas_0,j for j = k_ .. k-1), kW, never the true load flow. Empty at the period's first
+  /// step.
   std::span<const double> gcp_p_period_kw;
   const GridState* grid = nullptr;  ///< estimated state (from the estimator)
   std::span<const DeviceDescription> devices;            ///< scenario order

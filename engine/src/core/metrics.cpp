@@ -44,7 +44,21 @@ void MetricsObserver::close_period() {
   period_open_ = false;
 }
 
+void MetricsObserver::close_step() {
+  if (!step_open_ || step_h_ <= 0) return;
+  const double err = step_e_ / step_h_ - step_disp_;
+  step_sum_sq_ += err * err;
+  step_aee_ += std::fabs(err) * step_h_;
+  step_mae_ = std::max(step_mae_, std::fabs(err));
+  ++steps_done_;
+  step_e_ = step_h_ = 0;
+  step_open_ = false;
+}
+
 void MetricsObserver::on_control_step(const ControlStepRecord& r) {
+  close_step();
+  step_open_ = true;
+  step_disp_ = r.p_disp_kw;
   if (r.step_in_period == 0) {
     close_period();  // the period that ended with the last physics step of the previous step
     period_open_ = true;
@@ -87,6 +101,8 @@ void MetricsObserver::on_physics_state(const PhysicsState& s) {
   current_violations_ += g.current_violations;
   max_iterations_ = std::max(max_iterations_, g.iterations);
   period_e_ += p0 * dt_h;
+  step_e_ += p0 * dt_h;
+  step_h_ += dt_h;
 }
 
 void MetricsObserver::on_event(double, const std::string&, const std::string& kind, const std::string&) {
@@ -94,6 +110,7 @@ void MetricsObserver::on_event(double, const std::string&, const std::string& ki
 }
 
 void MetricsObserver::on_end(const RunEnd& e) {
+  close_step();
   close_period();
   if (e.grid_model != nullptr) model_ = *e.grid_model;
   ev_sessions_ = static_cast<std::int64_t>(e.sessions.size());
@@ -122,6 +139,10 @@ nlohmann::ordered_json MetricsObserver::section() const {
                    {"rmse_kw", tracking_rmse_kw()},
                    {"aee_kwh", aee_},
                    {"mae_kw", mae_}};
+  j["tracking_30s"] = {{"steps", steps_done_},
+                       {"rmse_kw", steps_done_ ? std::sqrt(step_sum_sq_ / static_cast<double>(steps_done_)) : 0.0},
+                       {"aee_kwh", step_aee_},
+                       {"mae_kw", step_mae_}};
   nlohmann::ordered_json dev;
   for (std::size_t i = 0; i < devices_.size() && i < e_device_.size(); ++i)
     dev[devices_[i].name] = {{"energy_kwh", e_device_[i]}};

@@ -50,6 +50,7 @@ class MetricsObserver final : public RunObserver {
 
  private:
   void close_period();
+  void close_step();
 
   std::vector<DeviceDescription> devices_;
   double period_s_ = 300.0;
@@ -62,6 +63,12 @@ class MetricsObserver final : public RunObserver {
   double period_e_ = 0, period_disp_ = 0;
   double sum_sq_ = 0, aee_ = 0, mae_ = 0;
   Periods periods_;
+  // Tracking at the control resolution: the mean GCP power of each control step against the
+  // dispatch value of its period.
+  bool step_open_ = false;
+  double step_e_ = 0, step_disp_ = 0, step_h_ = 0;
+  double step_sum_sq_ = 0, step_aee_ = 0, step_mae_ = 0;
+  std::int64_t steps_done_ = 0;
   // Storage SoC.
   std::vector<double> soc_lo_, soc_hi_;
   // Ground truth at every solve, and what the linearized model saw.

@@ -125,6 +125,8 @@ std::vector<std::vector<std::string>> metrics_table(const std::string& text) {
   row("tracking RMSE (5-min), kW", "tracking", "rmse_kw", "%.3f");
   row("tracking AEE, kWh", "tracking", "aee_kwh", "%.3f");
   row("tracking MAE (5-min), kW", "tracking", "mae_kw", "%.3f");
+  row("tracking RMSE (control step), kW", "tracking_30s", "rmse_kw", "%.3f");
+  row("tracking MAE (control step), kW", "tracking_30s", "mae_kw", "%.3f");
   row("EV sessions", "ev", "sessions", "%.0f");
   row("EV sessions meeting their target", "ev", "target_met", "%.0f");
   row("EV energy unmet, kWh", "ev", "unmet_kwh", "%.2f");

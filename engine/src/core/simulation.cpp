@@ -286,11 +286,16 @@ void Simulation::Impl::control_step() {
   } else {
     new_plan = false;
   }
-  if (step_in_period == 0) gcp_period.clear();
   const double p_disp = plan[static_cast<std::size_t>(period_in_day)];
 
-  // 3. estimation
+  // 3. estimation. The controller's view of the GCP power of the steps already elapsed in this
+  // period is the estimator's (never the true load flow): the estimate made now is of step k-1.
   estimator->estimate(meas, estimate);
+  if (step_in_period == 0) {
+    gcp_period.clear();
+  } else {
+    gcp_period.push_back(estimate.gcp_p_kw);
+  }
 
   // 4. forecasts, to the end of the dispatch period
   for (std::size_t f = 0; f < forecasters.size(); ++f) {
@@ -382,7 +387,6 @@ void Simulation::Impl::control_step() {
   for (std::size_t i = 0; i < devices.size(); ++i) devices[i]->apply(out.setpoints[i]);
   physics(t, p_disp);
   measure_linearization_error();
-  gcp_period.push_back(meas.grid.gcp_p_kw);
   ++k;
 }
 
