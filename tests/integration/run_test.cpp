@@ -445,3 +445,29 @@ TEST(Run, TheWorkedControllerOfThePluginGuideTracksThePlan) {
   EXPECT_GE(m["controller"]["ev"]["target_met"].get<int>(), m["no_control"]["ev"]["target_met"].get<int>() - 1);
   EXPECT_EQ(m["controller"]["grid"]["voltage_violations"], 0);
 }
+
+TEST(Run, ThePapersNoControlRemovesTheStorageFromTheControlledRun) {
+  fs::path out = temp_dir("paper");
+  fs::path f = write_scenario("paper", acme_scenario());
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  o.set = {"output.lcm_log=false"};
+  evgrid::Simulation sim(evgrid::load_scenario(f, o));
+  sim.run();
+  nlohmann::json m = metrics(out);
+  ASSERT_TRUE(m.contains("no_control_paper"));
+  const auto& c = m["controller"];
+  const auto& p = m["no_control_paper"];
+  // On the copper plate the replay's GCP energy is the controlled run's minus the battery's,
+  // exactly (no losses); the load is the same, so it equals the uncontrolled run's.
+  const double e_store = c["devices"]["store"]["energy_kwh"];
+  EXPECT_NEAR(p["energy"]["gcp_kwh"].get<double>(), c["energy"]["gcp_kwh"].get<double>() - e_store, 1e-9);
+  EXPECT_NEAR(p["tracking"]["rmse_kw"].get<double>(), m["no_control"]["tracking"]["rmse_kw"].get<double>(), 1e-9);
+  EXPECT_GT(m["improvement_paper"]["rmse"].get<double>(), 5.0);
+  EXPECT_FALSE(p.contains("ev"));
+  // Off with [counterfactual] paper = false.
+  o.set.push_back("counterfactual.paper=false");
+  evgrid::Simulation sim2(evgrid::load_scenario(f, o));
+  sim2.run();
+  EXPECT_FALSE(metrics(out).contains("no_control_paper"));
+}

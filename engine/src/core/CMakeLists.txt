@@ -10,6 +10,7 @@ add_library(evgrid SHARED
   actuation.cpp
   metrics.cpp
   run_files.cpp
+  paper_counterfactual.cpp
   pv_params.cpp
   report.cpp)
 add_library(evgrid::evgrid ALIAS evgrid)

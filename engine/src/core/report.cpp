@@ -114,6 +114,8 @@ std::vector<std::vector<std::string>> metrics_table(const std::string& text) {
   std::vector<std::vector<std::string>> t;
   t.push_back({"metric", m.value("controller_plugin", "controller")});
   if (nc) t[0].push_back("no control");
+  const bool ncp = m.contains("no_control_paper");
+  if (ncp) t[0].push_back("no control (paper)");
   auto row = [&](const char* label, const char* sect, const char* key, const char* fmt) {
     auto get = [&](const char* who) -> std::string {
       if (!m.contains(who) || !m[who].contains(sect) || !m[who][sect].contains(key) || m[who][sect][key].is_null()) return "-";
@@ -121,6 +123,7 @@ std::vector<std::vector<std::string>> metrics_table(const std::string& text) {
     };
     t.push_back({label, get("controller")});
     if (nc) t.back().push_back(get("no_control"));
+    if (ncp) t.back().push_back(get("no_control_paper"));
   };
   row("tracking RMSE (5-min), kW", "tracking", "rmse_kw", "%.3f");
   row("tracking AEE, kWh", "tracking", "aee_kwh", "%.3f");

@@ -819,8 +819,9 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   // [counterfactual]: the no-control run beside the controlled one.
   const toml::table* cf = &empty_table;
   if (root.get("counterfactual")) cf = &r.table(root, "counterfactual", "the scenario");
-  r.check_keys(*cf, "[counterfactual]", {"enabled", "controller"});
+  r.check_keys(*cf, "[counterfactual]", {"enabled", "controller", "paper"});
   sc.counterfactual.enabled = r.boolean(*cf, "enabled", "counterfactual", true);
+  sc.counterfactual.paper = r.boolean(*cf, "paper", "counterfactual", true);
   {
     std::string def_cf = "uncontrolled";
     std::string name = r.string(*cf, "controller", "counterfactual", &def_cf);
@@ -843,6 +844,7 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     toml::table c;
     c.insert("enabled", sc.counterfactual.enabled);
     c.insert("controller", name);
+    c.insert("paper", sc.counterfactual.paper);
     resolved.insert_or_assign("counterfactual", std::move(c));
   }
 

@@ -16,6 +16,7 @@
 #include "evgrid/sdk.hpp"
 #include "actuation.hpp"
 #include "metrics.hpp"
+#include "paper_counterfactual.hpp"
 #include "recorder.hpp"
 #include "report.hpp"
 #include "run_files.hpp"
@@ -96,6 +97,7 @@ struct Simulation::Impl {
   // Observers: the run's own (metrics always; the files when outputs are on), then the caller's.
   bool outputs = false;
   MetricsObserver metrics;
+  std::unique_ptr<StorageRemovedReplay> paper_replay;  // [counterfactual] paper
   std::unique_ptr<TimeseriesFile> ts_file;
   std::unique_ptr<EventsFile> events_file;
   std::unique_ptr<SessionsFile> sessions_file;
@@ -103,6 +105,7 @@ struct Simulation::Impl {
   std::vector<RunObserver*> user_observers;
   std::vector<RunObserver*> observers;       // all of them, in call order
   bool record_rows = false;                  // some observer wants timeseries rows
+  bool collect_paper_counterfactual = false; // set by run() from the scenario and options
 
   explicit Impl(const Scenario& s) : sc(s) {}
 
@@ -117,7 +120,8 @@ struct Simulation::Impl {
   void end();
   void close_files();
   nlohmann::ordered_json metrics_json(const std::string& status, const std::string& error, double wall_s,
-                                      const nlohmann::ordered_json* no_control) const;
+                                      const nlohmann::ordered_json* no_control,
+                                      const nlohmann::ordered_json* no_control_paper) const;
 };
 
 void Simulation::Impl::setup() {
@@ -203,6 +207,7 @@ void Simulation::Impl::begin(bool write_outputs) {
   sessions_file.reset();
   report.reset();
   observers = {&metrics};
+  paper_replay.reset();
   if (outputs) {
     fs::create_directories(sc.output.dir);
     fs::remove(sc.output.dir / "metrics.json");
@@ -221,6 +226,10 @@ void Simulation::Impl::begin(bool write_outputs) {
       ts_file = std::make_unique<TimeseriesFile>(sc.output.dir / "timeseries.csv", sc.utc_offset_min);
       observers.push_back(ts_file.get());
     }
+  }
+  if (collect_paper_counterfactual) {
+    paper_replay = std::make_unique<StorageRemovedReplay>();
+    observers.push_back(paper_replay.get());
   }
   observers.insert(observers.end(), user_observers.begin(), user_observers.end());
   record_rows = ts_file != nullptr || !user_observers.empty();
@@ -500,7 +509,8 @@ void Simulation::Impl::close_files() {
 }
 
 nlohmann::ordered_json Simulation::Impl::metrics_json(const std::string& status, const std::string& error,
-                                                      double wall_s, const nlohmann::ordered_json* no_control) const {
+                                                      double wall_s, const nlohmann::ordered_json* no_control,
+                                                      const nlohmann::ordered_json* no_control_paper) const {
   nlohmann::ordered_json j;
   j["status"] = status;
   if (!error.empty()) j["error"] = error;
@@ -520,6 +530,14 @@ nlohmann::ordered_json Simulation::Impl::metrics_json(const std::string& status,
       return c > 0 ? nlohmann::ordered_json(n / c) : nlohmann::ordered_json();
     };
     j["improvement"] = {{"rmse", ratio("rmse_kw")}, {"aee", ratio("aee_kwh")}, {"mae", ratio("mae_kw")}};
+  }
+  if (no_control_paper) {
+    j["no_control_paper"] = *no_control_paper;
+    auto ratio = [&](const char* key) {
+      const double c = j["controller"]["tracking"][key], n = (*no_control_paper)["tracking"][key];
+      return c > 0 ? nlohmann::ordered_json(n / c) : nlohmann::ordered_json();
+    };
+    j["improvement_paper"] = {{"rmse", ratio("rmse_kw")}, {"aee", ratio("aee_kwh")}, {"mae", ratio("mae_kw")}};
   }
   // Wall-clock figures (and controller.solver.*_ms): what differs between identical runs.
   const DurationStats& cm = metrics.controller_ms();
@@ -553,14 +571,18 @@ RunSummary Simulation::run(const RunOptions& options) {
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };
   std::unique_ptr<Simulation> nc;
   const MetricsObserver* nc_metrics = nullptr;
-  nlohmann::ordered_json nc_section;
+  nlohmann::ordered_json nc_section, paper_section;
   std::string last_metrics;
   const bool counterfactual = options.no_control_counterfactual && m.sc.counterfactual.enabled;
+  const bool paper = counterfactual && m.sc.counterfactual.paper;
+  m.collect_paper_counterfactual = paper;
   auto write_metrics = [&](const std::string& status, const std::string& error) {
     if (!m.outputs) return;
     const fs::path p = m.sc.output.dir / "metrics.json";
     const bool have_nc = status == "finished" && counterfactual;
-    last_metrics = m.metrics_json(status, error, wall(), have_nc ? &nc_section : nullptr).dump(2);
+    last_metrics = m.metrics_json(status, error, wall(), have_nc ? &nc_section : nullptr,
+                                  have_nc && paper ? &paper_section : nullptr)
+                       .dump(2);
     if (status == "finished" && m.report) {
       m.report->write(m.sc.output.dir / "report.html", "evgrid run " + m.sc.name, m.sc.controller.library->name(),
                       last_metrics, m.metrics, nc_metrics);
@@ -591,6 +613,7 @@ RunSummary Simulation::run(const RunOptions& options) {
         nc_metrics = &nc->impl_->metrics;
       }
     }
+    if (paper) paper_section = m.paper_replay->replay(m.sc);
     if (m.outputs) {
       write_tracking_files(m.sc.output.dir, m.sc.start_s, m.sc.dispatch_period_s, m.sc.utc_offset_min, m.metrics,
                            nc_metrics);
@@ -620,7 +643,9 @@ RunSummary Simulation::run(const RunOptions& options) {
   s.tracking_mae_kw = m.metrics.tracking_mae_kw();
   s.clippings = m.metrics.clippings();
   s.metrics_json = m.outputs ? last_metrics
-                             : m.metrics_json("finished", "", s.wall_s, counterfactual ? &nc_section : nullptr).dump(2);
+                             : m.metrics_json("finished", "", s.wall_s, counterfactual ? &nc_section : nullptr,
+                                              paper ? &paper_section : nullptr)
+                                   .dump(2);
   return s;
 }
 

@@ -72,6 +72,9 @@ struct OutputSpec {
 struct CounterfactualSpec {
   bool enabled = true;                   ///< off for studies that have an uncontrolled arm
   std::shared_ptr<PluginLibrary> controller;  ///< default: `uncontrolled` (run with its defaults)
+  /// Also the seed paper's construction (metrics.json "no_control_paper"): the controlled run
+  /// with every storage device's power removed, the grid solved again at every physics step.
+  bool paper = true;
 };
 
 struct Scenario {
