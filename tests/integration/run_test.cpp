@@ -471,3 +471,45 @@ TEST(Run, ThePapersNoControlRemovesTheStorageFromTheControlledRun) {
   sim2.run();
   EXPECT_FALSE(metrics(out).contains("no_control_paper"));
 }
+
+TEST(Run, SetpointsReachTheDevicesAfterTheActuationLatency) {
+  // test_setpoint asks 5 kW of the lossless test battery from the first step; with a latency
+  // of 2 s the first 5-s physics step has 3 s of it: 3 kW on average, then 5 kW.
+  for (const auto& [latency, first] : std::vector<std::pair<std::string, double>>{{"0", 5.0}, {"2", 3.0}, {"5", 0.0}}) {
+    fs::path out = temp_dir("latency-" + latency);
+    fs::path f = write_scenario("latency-" + latency,
+                                battery_scenario("p_kw = 5\nq_kvar = 0\n", 1, EVGRID_TEST_PLUGIN_DIR) +
+                                    "[actuation]\nlatency_s = " + latency + "\n[counterfactual]\nenabled = false\n");
+    evgrid::ScenarioOverrides o;
+    o.output_dir = out;
+    evgrid::Simulation sim(evgrid::load_scenario(f, o));
+    sim.run();
+    auto rows = lines(slurp(out / "timeseries.csv"));
+    const auto header = rows[0];
+    std::vector<std::string> cols;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+    const std::size_t c = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "bat.p_kw") - cols.begin());
+    ASSERT_LT(c, cols.size());
+    auto value = [&](std::size_t row) {
+      std::stringstream ss(rows[row]);
+      std::string v;
+      for (std::size_t i = 0; i <= c; ++i) std::getline(ss, v, ',');
+      return std::stod(v);
+    };
+    EXPECT_NEAR(value(1), first, 1e-12) << "latency " << latency;
+    EXPECT_NEAR(value(2), 5.0, 1e-12) << "latency " << latency;
+  }
+  // A latency of a whole control step or more is refused at its line.
+  fs::path bad = write_scenario("latency-bad", battery_scenario("p_kw = 5\n", 1, EVGRID_TEST_PLUGIN_DIR) +
+                                                  "[actuation]\nlatency_s = 30\n");
+  try {
+    evgrid::load_scenario(bad);
+    FAIL() << "latency 30 s accepted";
+  } catch (const evgrid::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("actuation.latency_s = 30 is not shorter than the control step (30 s)"),
+              std::string::npos)
+        << e.what();
+    EXPECT_GT(e.line(), 0);
+  }
+}

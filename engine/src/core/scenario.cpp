@@ -547,7 +547,7 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   r.check_keys(root, "the scenario",
                {"name", "description", "start", "days", "seed", "plugin_path", "data_path", "clock",
                 "grid", "traces", "devices", "forecasters", "planner", "estimator", "controller",
-                "counterfactual", "output"});
+                "actuation", "counterfactual", "output"});
   std::string def_name = file.stem().string();
   sc.name = r.string(root, "name", "scenario", &def_name);
   std::string empty;
@@ -815,6 +815,26 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   sc.planner = single("planner", PluginKind::Planner, "");
   sc.estimator = single("estimator", PluginKind::Estimator, "ideal");
   sc.controller = single("controller", PluginKind::Controller, "");
+
+  // [actuation]
+  {
+    const toml::table* act = &empty_table;
+    if (root.get("actuation")) act = &r.table(root, "actuation", "the scenario");
+    r.check_keys(*act, "[actuation]", {"latency_s"});
+    double zero = 0.0;
+    sc.actuation.latency_s = r.number(*act, "latency_s", "actuation", &zero, 0.0, 3600.0);
+    if (sc.actuation.latency_s >= sc.dt_ctrl_s) {
+      const toml::node* n = act->get("latency_s");
+      const std::string msg = "actuation.latency_s = " + fmt_num(sc.actuation.latency_s) +
+                              " is not shorter than the control step (" + fmt_num(sc.dt_ctrl_s) +
+                              " s); expected a latency in [0, control_step_s)";
+      if (n) r.fail(*n, msg);
+      r.fail(line_of(*act), msg);
+    }
+    toml::table a;
+    a.insert("latency_s", sc.actuation.latency_s);
+    resolved.insert_or_assign("actuation", std::move(a));
+  }
 
   // [counterfactual]: the no-control run beside the controlled one.
   const toml::table* cf = &empty_table;

@@ -93,6 +93,7 @@ struct Simulation::Impl {
   std::vector<PhasePower> last_power;
   GridSolveResult last_solve;
   std::vector<SessionRecord> sessions;       // collected at the end
+  std::vector<bool> pending_apply;           // setpoints not yet delivered (actuation latency)
 
   // Observers: the run's own (metrics always; the files when outputs are on), then the caller's.
   bool outputs = false;
@@ -392,8 +393,7 @@ void Simulation::Impl::control_step() {
     for (RunObserver* o : observers) o->on_control_step(cr);
   }
 
-  // 8. apply and advance the physics
-  for (std::size_t i = 0; i < devices.size(); ++i) devices[i]->apply(out.setpoints[i]);
+  // 8. apply (after the actuation latency) and advance the physics
   physics(t, p_disp);
   measure_linearization_error();
   ++k;
@@ -402,10 +402,41 @@ void Simulation::Impl::control_step() {
 void Simulation::Impl::physics(double t, double p_disp) {
   const int nphys = sc.phys_per_ctrl();
   double p_sum = 0, q_sum = 0;  // over this control step: the next step's GCP measurement
+  // The setpoints reach the devices with a controllable point at t + latency (the physics step
+  // that contains that instant is advanced in two parts, its power their time-weighted mean);
+  // the others get theirs (no setpoint) at once.
+  const double t_apply = t + sc.actuation.latency_s;
+  pending_apply.assign(devices.size(), false);
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    bool controllable = false;
+    for (const PointStatus& st : meas.devices[i]) controllable = controllable || st.controllable_p || st.controllable_q;
+    if (controllable && sc.actuation.latency_s > 0) {
+      pending_apply[i] = true;
+    } else {
+      devices[i]->apply(out.setpoints[i]);
+    }
+  }
   for (int s = 0; s < nphys; ++s) {
     const double tp = t + s * sc.dt_phys_s;
     for (std::size_t i = 0; i < devices.size(); ++i) {
-      PhasePower p = devices[i]->step(tp, sc.dt_phys_s, voltages[i]);
+      PhasePower p;
+      if (pending_apply[i] && t_apply <= tp) {  // the latency is a whole number of physics steps
+        devices[i]->apply(out.setpoints[i]);
+        pending_apply[i] = false;
+        p = devices[i]->step(tp, sc.dt_phys_s, voltages[i]);
+      } else if (pending_apply[i] && t_apply < tp + sc.dt_phys_s) {
+        const double d1 = t_apply - tp, d2 = sc.dt_phys_s - d1;
+        const PhasePower a = devices[i]->step(tp, d1, voltages[i]);
+        devices[i]->apply(out.setpoints[i]);
+        const PhasePower b = devices[i]->step(t_apply, d2, voltages[i]);
+        for (int ph = 0; ph < kPhases; ++ph) {
+          p.p_kw[ph] = (a.p_kw[ph] * d1 + b.p_kw[ph] * d2) / sc.dt_phys_s;
+          p.q_kvar[ph] = (a.q_kvar[ph] * d1 + b.q_kvar[ph] * d2) / sc.dt_phys_s;
+        }
+        pending_apply[i] = false;
+      } else {
+        p = devices[i]->step(tp, sc.dt_phys_s, voltages[i]);
+      }
       for (int ph = 0; ph < kPhases; ++ph) {
         if (!std::isfinite(p.p_kw[ph]) || !std::isfinite(p.q_kvar[ph])) {
           throw RunError("device '" + descs[i].name + "' returned a non-finite power at step " + std::to_string(phys_steps));

@@ -34,6 +34,9 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
         p::number("eta_charge", "1", 0.95, 0.5, 1.0, "Charging efficiency (stored / drawn)."),
         p::number("eta_discharge", "1", 0.95, 0.5, 1.0, "Discharging efficiency (delivered / taken from store)."),
         p::number("ramp_kw_per_s", "kW/s", 0.0, 0.0, 1e6, "Active power ramp limit; 0 = none."),
+        p::number("response_time_s", "s", 0.0, 0.0, 60.0,
+                  "Time constant of the converter's first-order response to a new active-power setpoint "
+                  "(63 % after one time constant); 0 = it follows at once."),
     };
   }
 
@@ -42,7 +45,7 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
         pmax_(ps.number("p_max_kw") > 0 ? ps.number("p_max_kw") : ps.number("s_max_kva")),
         soc_(ps.number("soc_init")), soc_min_(ps.number("soc_min")), soc_max_(ps.number("soc_max")),
         eta_c_(ps.number("eta_charge")), eta_d_(ps.number("eta_discharge")),
-        ramp_(ps.number("ramp_kw_per_s")) {
+        ramp_(ps.number("ramp_kw_per_s")), tau_(ps.number("response_time_s")) {
     if (soc_min_ >= soc_max_) ps.fail("soc_min", "must be below soc_max");
     if (soc_ < soc_min_ || soc_ > soc_max_) ps.fail("soc_init", "must be inside [soc_min, soc_max]");
     if (pmax_ > smax_) ps.fail("p_max_kw", "must not exceed s_max_kva");
@@ -99,6 +102,15 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
   evgrid::PhasePower step(double, double dt, const evgrid::PortVoltage&) override {
     double p = std::clamp(p_set_, -pmax_, pmax_);
     if (ramp_ > 0) p = std::clamp(p, p_ - ramp_ * dt, p_ + ramp_ * dt);
+    double p_end = p;
+    if (tau_ > 0) {
+      // First-order response from the converter's output at the step's start towards p: the
+      // step's mean and its end value (exact for a constant target over the step).
+      const double decay = std::exp(-dt / tau_);
+      p_end = p + (p_out_ - p) * decay;
+      p = p + (p_out_ - p) * (tau_ / dt) * (1.0 - decay);
+    }
+    const double p_unlimited = p;
     // Converter circle: keep p, limit q.
     const double qmax = std::sqrt(std::max(0.0, smax_ * smax_ - p * p));
     double q = std::clamp(q_set_, -qmax, qmax);
@@ -113,6 +125,8 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
       p = std::max(p, -std::max(0.0, avail));
       soc_ = -p == avail ? soc_min_ : soc_ + p * h / (eta_d_ * cap_);
     }
+    // Where the battery management cut the power at an SoC bound, the output is held there.
+    p_out_ = p == p_unlimited ? p_end : p;
     p_ = p;
     q_ = q;
     evgrid::PhasePower out;
@@ -125,7 +139,8 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
   }
 
  private:
-  double cap_, smax_, pmax_, soc_, soc_min_, soc_max_, eta_c_, eta_d_, ramp_;
+  double cap_, smax_, pmax_, soc_, soc_min_, soc_max_, eta_c_, eta_d_, ramp_, tau_;
+  double p_out_ = 0;  // the converter's output at the end of the last step (response_time_s)
   double dt_ctrl_ = 30;
   double p_ = 0, q_ = 0, p_set_ = 0, q_set_ = 0;
   std::array<bool, 3> conn_{true, true, true};

@@ -76,6 +76,9 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
         p::number("min_current_a", "A", 6.0, 0.0, 80.0, "AC: lowest current; below it the plug pauses (IEC 61851: 6 A)."),
         p::number("max_current_a", "A", 32.0, 1.0, 80.0, "AC: highest pilot current."),
         p::number("current_step_a", "A", 1.0, 0.01, 10.0, "AC: current resolution of the pilot signal."),
+        p::number("ac_response_delay_s", "s", 0.0, 0.0, 30.0,
+                  "AC: time from a new pilot current to the EV following it (IEC 61851-1 gives the EV up to "
+                  "5 s); 0 = at once."),
     };
   }
 
@@ -103,6 +106,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
     i_min_ = ps.number("min_current_a");
     i_max_ = ps.number("max_current_a");
     i_step_ = ps.number("current_step_a");
+    ac_delay_ = ps.number("ac_response_delay_s");
     if (i_min_ > i_max_) ps.fail("min_current_a", "must not exceed max_current_a");
   }
 
@@ -169,6 +173,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
     for (const Plug& p : plugs_) {
       c.push_back(p.name + ".p_kw");
       c.push_back(p.name + ".soc");
+      c.push_back(p.name + ".p_set_kw");
     }
     c.push_back("connected");
     c.push_back("delivering");
@@ -181,6 +186,8 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
     for (const Plug& p : plugs_) {
       out[i++] = p.p_kw;
       out[i++] = p.ev >= 0 ? evs_[static_cast<std::size_t>(p.ev)].soc : evgrid::kNaN;
+      const std::size_t k = static_cast<std::size_t>(&p - plugs_.data());
+      out[i++] = k < set_.size() ? set_[k].p_kw : evgrid::kNaN;  // the command it follows (NaN: none)
       connected += p.ev >= 0 ? 1 : 0;
       delivering += p.p_kw > 0 ? 1 : 0;
     }
@@ -214,10 +221,51 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
   }
 
   void apply(std::span<const evgrid::Setpoint> sp) override {
-    set_.assign(sp.begin(), sp.end());
+    // DC plugs and (without a response delay) AC plugs follow at once; AC plugs with a delay
+    // follow from the start of the next step() plus the delay.
+    if (set_.size() != plugs_.size()) set_.assign(plugs_.size(), evgrid::Setpoint{});
+    pending_.assign(sp.begin(), sp.end());
+    has_pending_ = false;
+    for (std::size_t i = 0; i < plugs_.size() && i < sp.size(); ++i) {
+      if (plugs_[i].ac && ac_delay_ > 0) {
+        has_pending_ = true;
+      } else {
+        set_[i] = sp[i];
+      }
+    }
+    pending_at_ = evgrid::kNaN;
   }
 
-  evgrid::PhasePower step(double t, double dt, const evgrid::PortVoltage&) override {
+  evgrid::PhasePower step(double t, double dt, const evgrid::PortVoltage& v) override {
+    if (has_pending_ && std::isnan(pending_at_)) pending_at_ = t + ac_delay_;
+    if (has_pending_ && pending_at_ < t + dt) {
+      // The AC plugs switch to their new pilot current inside this step: two segments, and the
+      // step's power is their time-weighted mean.
+      const double d1 = std::max(0.0, pending_at_ - t);
+      evgrid::PhasePower a{}, b{};
+      if (d1 > 0) a = segment(t, d1);
+      commit_pending();
+      b = segment(t + d1, dt - d1);
+      evgrid::PhasePower out;
+      for (int ph = 0; ph < 3; ++ph) {
+        out.p_kw[ph] = (a.p_kw[ph] * d1 + b.p_kw[ph] * (dt - d1)) / dt;
+        out.q_kvar[ph] = (a.q_kvar[ph] * d1 + b.q_kvar[ph] * (dt - d1)) / dt;
+      }
+      (void)v;
+      return out;
+    }
+    return segment(t, dt);
+  }
+
+ private:
+  void commit_pending() {
+    for (std::size_t i = 0; i < plugs_.size() && i < pending_.size(); ++i)
+      if (plugs_[i].ac) set_[i] = pending_[i];
+    has_pending_ = false;
+  }
+
+  /// Advances [t, t + dt) with the plugs' current commands (set_), returning the mean power.
+  evgrid::PhasePower segment(double t, double dt) {
     update_presence(t);
     std::vector<bool> slot = slots();
     double left = station_max_;
@@ -257,6 +305,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
     return out;
   }
 
+ public:
   std::vector<evgrid::SessionRecord> session_records() const override {
     std::vector<evgrid::SessionRecord> out;
     for (const Ev& ev : evs_) {
@@ -357,7 +406,11 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
   mutable std::vector<Plug> plugs_;
   mutable std::vector<Ev> evs_;
   mutable std::size_t next_ = 0;
-  std::vector<evgrid::Setpoint> set_;
+  std::vector<evgrid::Setpoint> set_;      // the command each plug follows now (NaN: charge at the most)
+  std::vector<evgrid::Setpoint> pending_;  // AC plugs: the command they follow after the delay
+  bool has_pending_ = false;
+  double pending_at_ = evgrid::kNaN;       // when the pending command takes effect (UTC s)
+  double ac_delay_ = 0.0;
   std::array<bool, 3> conn_{true, true, true};
   double station_max_ = 0, taper_ = 0.8, eta_ = 0.95, v_ = 230, i_min_ = 6, i_max_ = 32, i_step_ = 1;
   int max_active_ = 0;

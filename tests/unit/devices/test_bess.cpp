@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cmath>
+
 #include "device_test_util.hpp"
 
 using namespace evgrid;
@@ -10,6 +12,20 @@ using evgrid::test::make_device;
 namespace {
 
 const std::string kBess = "capacity_kwh = 300\ns_max_kva = 150\n";
+
+TEST(Bess, FirstOrderResponseIsTheExactMeanAndIndependentOfThePhysicsStep) {
+  const std::string lag = kBess + "eta_charge = 1\neta_discharge = 1\nresponse_time_s = 2\n";
+  auto a = make_device("bess", lag), b = make_device("bess", lag), none = make_device("bess", kBess);
+  for (auto* d : {&a, &b, &none}) d->set({{100.0, kNaN}});
+  // One 5-s step from 0 kW towards 100 kW: mean = 100 (1 - tau/dt (1 - e^{-dt/tau})).
+  EXPECT_NEAR(a.step(5.0).p_total_kw(), 100.0 * (1.0 - 0.4 * (1.0 - std::exp(-2.5))), 1e-9);
+  // The same 5 s in ten steps of 0.5 s draw the same energy, and the lag then reaches the setpoint.
+  double e = 0;
+  for (int i = 0; i < 10; ++i) e += b.step(0.5).p_total_kw() * 0.5;
+  EXPECT_NEAR(e, 5.0 * 100.0 * (1.0 - 0.4 * (1.0 - std::exp(-2.5))), 1e-9);
+  EXPECT_NEAR(a.step(60.0).p_total_kw(), 100.0, 100.0 * 2.0 / 60.0);
+  EXPECT_DOUBLE_EQ(none.step(5.0).p_total_kw(), 100.0);  // response_time_s = 0: at once
+}
 
 TEST(Bess, EnergyIsConservedWithTheEfficiencies) {
   auto d = make_device("bess", kBess + "eta_charge = 0.9\neta_discharge = 0.8\n");

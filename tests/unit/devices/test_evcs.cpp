@@ -32,6 +32,27 @@ std::string station(const std::string& sessions_file, const std::string& extra =
          "station_p_max_kw = 172\nsessions = \"" + sessions_file + "\"\n" + extra;
 }
 
+TEST(Evcs, AnAcEvFollowsANewPilotCurrentAfterItsResponseDelay) {
+  // One EV on the AC plug t2 (3 phases, 22 kW), charging at the most; then a lower pilot.
+  auto f = sessions({"a,dev,t2," + at(0) + "," + at(6) + ",60,0.2,0.9,22,3"});
+  auto d = make_device("evcs", station(f, "ac_response_delay_s = 3\n"));
+  const double full = d.step(5).p_total_kw();
+  ASSERT_GT(full, 20.0);
+  const double low = 3 * 230.0 * 10.0 / 1000.0;  // 10 A on 3 phases
+  d.set({Setpoint{}, Setpoint{}, Setpoint{low, kNaN}});
+  // The next 5-s step: 3 s at the old current, 2 s at the new one.
+  EXPECT_NEAR(d.step(5).p_total_kw(), (3 * full + 2 * low) / 5, 1e-6);
+  EXPECT_NEAR(d.step(5).p_total_kw(), low, 1e-9);
+  std::vector<double> ch(capability<IChannels>(*d.dev)->channels().size());
+  capability<IChannels>(*d.dev)->channel_values(ch);
+  EXPECT_NEAR(ch[8], low, 1e-12);  // t2.p_set_kw: the command it follows
+  // Without a delay it follows at once; DC plugs always do.
+  auto g = make_device("evcs", station(f));
+  g.step(5);
+  g.set({Setpoint{}, Setpoint{}, Setpoint{low, kNaN}});
+  EXPECT_NEAR(g.step(5).p_total_kw(), low, 1e-9);
+}
+
 TEST(Evcs, TaperMakesTheEvTakeLessThanItsSetpoint) {
   auto f = sessions({"a,dev,ccs1," + at(0) + "," + at(6) + ",50,0.7,1.0,100,3"});
   auto d = make_device("evcs", station(f, "taper_soc = 0.8\ncharge_efficiency = 1\n"));
@@ -105,7 +126,7 @@ TEST(Evcs, NoMoreThanMaxActivePlugsDeliverFirstComeFirstServed) {
   }
   // After "a" left at 01:00, "c" gets the slot.
   EXPECT_GT(d.dev->status(d.t)[2].p_max_kw, 0.0);
-  EXPECT_GT(ch[4], 0.0);  // t2.p_kw
+  EXPECT_GT(ch[6], 0.0);  // t2.p_kw (each plug: p_kw, soc, p_set_kw)
 }
 
 TEST(Evcs, StationLimitIsSharedInArrivalOrder) {
@@ -117,7 +138,7 @@ TEST(Evcs, StationLimitIsSharedInArrivalOrder) {
   std::vector<double> ch(capability<IChannels>(*d.dev)->channels().size());
   capability<IChannels>(*d.dev)->channel_values(ch);
   EXPECT_NEAR(ch[0], 150.0, 1e-9);  // ccs1.p_kw: first in the file, same arrival
-  EXPECT_NEAR(ch[2], 22.0, 1e-9);   // ccs2.p_kw: what is left
+  EXPECT_NEAR(ch[3], 22.0, 1e-9);   // ccs2.p_kw: what is left (each plug: p_kw, soc, p_set_kw)
 }
 
 TEST(Evcs, DepartureBeforeTheTargetIsRecordedAsUnmet) {

@@ -60,6 +60,13 @@ struct GridSpec {
   SourceLocation where;
 };
 
+/// [actuation]: how setpoints reach the devices.
+struct ActuationSpec {
+  /// Communication latency from the controller's decision (the start of the control step) to
+  /// the devices with a controllable point, s; in [0, control step).
+  double latency_s = 0.0;
+};
+
 struct OutputSpec {
   std::filesystem::path dir;             ///< run directory (relative to the working directory)
   bool timeseries = true;                ///< write timeseries.csv
@@ -95,6 +102,7 @@ struct Scenario {
   PluginRef planner;
   PluginRef estimator;
   PluginRef controller;
+  ActuationSpec actuation;
   CounterfactualSpec counterfactual;
   OutputSpec output;
   std::vector<std::filesystem::path> plugin_path;  ///< absolute: --plugin-path, then plugin_path
