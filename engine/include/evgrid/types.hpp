@@ -58,6 +58,8 @@ struct PointStatus {
   double s_max_kva = kInf;        ///< converter apparent-power rating (P-Q circle), inf = none
   double p_rated_kw = kNaN;       ///< active-power rating, both directions (p_min/p_max above are
                                   ///< what is admissible now); NaN: not declared
+  double group_p_max_kw = kInf;   ///< the most all points of this device may draw together (a
+                                  ///< charging station's limit), the same on every point; inf: none
   double soc = kNaN;              ///< state of charge, fraction
   double soc_min = kNaN;          ///< SoC window (BESS)
   double soc_max = kNaN;

@@ -26,6 +26,7 @@ evgrid_lcm::point_status_t to_lcm(const PointStatus& p) {
   m.q_max_kvar = p.q_max_kvar;
   m.s_max_kva = p.s_max_kva;
   m.p_rated_kw = p.p_rated_kw;
+  m.group_p_max_kw = p.group_p_max_kw;
   m.soc = p.soc;
   m.soc_min = p.soc_min;
   m.soc_max = p.soc_max;
@@ -51,6 +52,7 @@ PointStatus from_lcm(const evgrid_lcm::point_status_t& m) {
   p.q_max_kvar = m.q_max_kvar;
   p.s_max_kva = m.s_max_kva;
   p.p_rated_kw = m.p_rated_kw;
+  p.group_p_max_kw = m.group_p_max_kw;
   p.soc = m.soc;
   p.soc_min = m.soc_min;
   p.soc_max = m.soc_max;

@@ -15,7 +15,13 @@ enum Kind : std::uint64_t {
   kPc = 1, kPd, kQp, kQn, kEvP, kEvWear, kEvShort, kDispAbs, kFlat, kSlackUp, kSlackDown, kPortP, kPortQ, kBessDelta,
   kRowV = 32, kRowI, kRowGcp, kRowBessPoly, kRowBessSoc, kRowEvCap, kRowEvShort, kRowWearUp,
   kRowWearDown, kRowDispUp, kRowDispDown, kRowFlatUp, kRowFlatDown, kRowPortP, kRowPortQ, kRowBessDeltaC, kRowBessDeltaD, kRowBessSocLo,
+  kRowStation,
 };
+
+/// The share of horizon step j an EV is still connected (its declared departure).
+double connected_share(const EvPoint& e, int j) {
+  return std::isfinite(e.connected_steps) ? std::clamp(e.connected_steps - j, 0.0, 1.0) : 1.0;
+}
 
 std::uint64_t key(std::uint64_t kind, std::uint64_t entity, std::int64_t step) {
   // kind: bits 56-63, entity: bits 32-55, absolute control step: bits 0-31
@@ -107,6 +113,7 @@ class Builder {
       case kRowBessPoly: return "BESS converter polygon";
       case kRowBessSoc: return "BESS SoC window (BESS " + e + ")";
       case kRowEvCap: return "EV SoC <= 1 (plug " + e + ")";
+      case kRowStation: return "station power limit (station " + e + ")";
       default: return "row kind " + std::to_string(kind);
     }
   }
@@ -179,28 +186,38 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
   std::vector<bool> ev_var(ne, false);
   for (std::size_t i = 0; i < ne; ++i) {
     const EvPoint& e = x.evs[i];
-    ev_var[i] = e.connected && e.p_max > e.p_min + 1e-9;
+    ev_var[i] = e.connected && e.p_max > e.p_min + 1e-9 && connected_share(e, 0) > 0.0;
     if (!ev_var[i]) {
-      L.ev_fixed_p[i] = e.connected ? e.p_min : 0.0;
+      L.ev_fixed_p[i] = e.connected && connected_share(e, 0) > 0.0 ? e.p_min : 0.0;
       continue;
     }
     // Tie-break reward: the more urgent plug first, and sooner rather than later (factor 2 - j/H).
+    // A step's power is its mean: the step in which the EV leaves has the share it is still
+    // connected, the steps after it none.
     const double reward = -x.w.ev_prio * std::clamp(e.priority, 0.0, 1.0);
-    for (int j = 0; j < H; ++j)
-      L.ev_p[i * Hs + j] = b.col(e.p_min, e.p_max, reward * (2.0 - static_cast<double>(j) / H), key(kEvP, i, k0 + j));
+    for (int j = 0; j < H; ++j) {
+      const double f = connected_share(e, j);
+      L.ev_p[i * Hs + j] = b.col(f * e.p_min, f * e.p_max, reward * (2.0 - static_cast<double>(j) / H), key(kEvP, i, k0 + j));
+    }
   }
 
   // --- Port injections: one P (and Q) variable per step for every port with controllable points,
   // defined by an equality row, so that the grid rows see a handful of columns per step.
   L.port_p.assign(static_cast<std::size_t>(n) * Hs, -1);
   L.port_q.assign(static_cast<std::size_t>(n) * Hs, -1);
-  std::vector<double> ev_const(static_cast<std::size_t>(n), 0.0);  // fixed EV plug power per port
+  // Fixed EV plug power per port and step (none after an EV's departure).
+  std::vector<double> ev_const(static_cast<std::size_t>(n) * Hs, 0.0);
   {
     std::vector<int> has_p(static_cast<std::size_t>(n), 0), has_q(static_cast<std::size_t>(n), 0);
     for (const BessPoint& s : x.bess) has_p[s.port] = has_q[s.port] = 1;
     for (std::size_t i = 0; i < ne; ++i) {
-      if (ev_var[i]) has_p[x.evs[i].port] = 1;
-      else ev_const[x.evs[i].port] += L.ev_fixed_p[i];
+      if (ev_var[i]) {
+        has_p[x.evs[i].port] = 1;
+      } else {
+        for (int j = 0; j < H; ++j)
+          ev_const[static_cast<std::size_t>(x.evs[i].port) * Hs + static_cast<std::size_t>(j)] +=
+              L.ev_fixed_p[i] * connected_share(x.evs[i], j);
+      }
     }
     for (int j = 0; j < H; ++j) {
       std::vector<Terms> tp(static_cast<std::size_t>(n)), tq(static_cast<std::size_t>(n));
@@ -236,7 +253,7 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
   auto grid_expr = [&](const double* a, int j, Terms& t, double& constant) {
     for (int d = 0; d < n; ++d) {
       const std::size_t q = static_cast<std::size_t>(d) * Hs + static_cast<std::size_t>(j);
-      constant += a[d] * (x.fixed_p[q] + ev_const[d]) + a[n + d] * x.fixed_q[q];
+      constant += a[d] * (x.fixed_p[q] + ev_const[q]) + a[n + d] * x.fixed_q[q];
       if (a[d] != 0.0 && L.port_p[q] >= 0) t.emplace_back(L.port_p[q], a[d]);
       if (a[n + d] != 0.0 && L.port_q[q] >= 0) t.emplace_back(L.port_q[q], a[n + d]);
     }
@@ -299,6 +316,23 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
     }
   }
 
+  // --- EVCS: the station's power limit at every step: its plugs together (the variable ones and
+  // the fixed ones) draw at most station_p_max.
+  for (std::size_t st = 0; st < x.station_p_max.size(); ++st) {
+    if (!std::isfinite(x.station_p_max[st])) continue;
+    for (int j = 0; j < H; ++j) {
+      Terms t;
+      double fixed = 0.0;
+      for (std::size_t i = 0; i < ne; ++i) {
+        if (static_cast<std::size_t>(x.evs[i].station) != st) continue;
+        if (ev_var[i]) t.emplace_back(L.ev_p[i * Hs + static_cast<std::size_t>(j)], 1.0);
+        else fixed += L.ev_fixed_p[i] * connected_share(x.evs[i], j);
+      }
+      if (t.empty()) continue;
+      b.row(t, -kInfinity, std::max(0.0, x.station_p_max[st] - fixed), key(kRowStation, st, k0 + j));
+    }
+  }
+
   // --- EVCS: SoC-target shortfall, SoC <= 1, battery wear |p_j - p_{j-1}|.
   for (std::size_t i = 0; i < ne; ++i) {
     if (!ev_var[i]) continue;
@@ -320,6 +354,7 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
     if (x.w.ev_wear > 0.0) {
       const double w = x.w.ev_wear / (H * Li);
       for (int j = 0; j < H; ++j) {
+        if (connected_share(e, j) < 1.0) break;  // no wear term for the drop at the departure
         const int wc = b.col(0.0, kInfinity, w, key(kEvWear, i, k0 + j));
         const int pj = L.ev_p[i * Hs + j];
         if (j == 0) {  // |p_k - p_meas_{k-1}|
@@ -450,7 +485,7 @@ MpcSolution extract_solution(const MpcInstance& x, const Formulation& f, const s
     double soc = e.soc;
     for (std::size_t j = 0; j < Hs; ++j) {
       const int c = L.ev_p[i * Hs + j];
-      const double p = c >= 0 ? v[c] : L.ev_fixed_p[i];
+      const double p = c >= 0 ? v[c] : L.ev_fixed_p[i] * connected_share(e, static_cast<int>(j));
       s.ev_p_traj[i][j] = p;
       if (std::isfinite(e.capacity_kwh)) soc += e.eta_c * p * h / e.capacity_kwh;
       s.ev_soc[i][j] = soc;

@@ -74,7 +74,7 @@ class Reader {
 }  // namespace
 
 void write_instance(std::ostream& os, const MpcInstance& x) {
-  os << "rt_mpc_instance 1\n";
+  os << "rt_mpc_instance 2\n";
   os << "k " << x.k << "\nhorizon " << x.horizon << "\ndt_s " << fmt(x.dt_s) << "\np_disp_kw "
      << fmt(x.p_disp_kw) << "\npast_error_kwh " << fmt(x.past_error_kwh) << '\n';
   const Weights& w = x.w;
@@ -86,6 +86,8 @@ void write_instance(std::ostream& os, const MpcInstance& x) {
   put_array(os, "fixed_q", x.fixed_q);
   os << "stations " << x.station_plugs.size();
   for (int l : x.station_plugs) os << ' ' << l;
+  os << "\nstation_p_max " << x.station_p_max.size();
+  for (double v : x.station_p_max) os << ' ' << fmt(v);
   os << "\nbess " << x.bess.size() << '\n';
   for (const BessPoint& b : x.bess) {
     os << "  " << b.port << ' ' << b.device << ' ' << b.point;
@@ -98,7 +100,8 @@ void write_instance(std::ostream& os, const MpcInstance& x) {
   for (const EvPoint& e : x.evs) {
     os << "  " << e.port << ' ' << e.device << ' ' << e.point << ' ' << e.station << ' '
        << (e.connected ? 1 : 0);
-    for (double v : {e.soc, e.capacity_kwh, e.eta_c, e.p_min, e.p_max, e.soc_target_h, e.p_meas, e.priority})
+    for (double v : {e.soc, e.capacity_kwh, e.eta_c, e.p_min, e.p_max, e.soc_target_h, e.p_meas, e.priority,
+                     e.connected_steps})
       os << ' ' << fmt(v);
     os << '\n';
   }
@@ -122,7 +125,10 @@ MpcInstance read_instance(std::istream& is) {
   Reader r(is);
   MpcInstance x;
   r.expect("rt_mpc_instance");
-  if (r.integer() != 1) throw Error("rt_mpc instance: unsupported version");
+  // Version 1 (before departures inside the horizon and station limits): every EV connected over
+  // the whole horizon, no station limit.
+  const long version = r.integer();
+  if (version != 1 && version != 2) throw Error("rt_mpc instance: unsupported version " + std::to_string(version));
   r.expect("k");
   x.k = r.integer();
   r.expect("horizon");
@@ -149,6 +155,13 @@ MpcInstance read_instance(std::istream& is) {
   r.expect("stations");
   x.station_plugs.resize(static_cast<std::size_t>(r.integer()));
   for (int& l : x.station_plugs) l = static_cast<int>(r.integer());
+  x.station_p_max.assign(x.station_plugs.size(), kInfinity);
+  if (version >= 2) {
+    r.expect("station_p_max");
+    if (static_cast<std::size_t>(r.integer()) != x.station_plugs.size())
+      throw Error("rt_mpc instance: station_p_max has another count than stations");
+    for (double& v : x.station_p_max) v = r.num();
+  }
   r.expect("bess");
   x.bess.resize(static_cast<std::size_t>(r.integer()));
   for (BessPoint& b : x.bess) {
@@ -169,6 +182,7 @@ MpcInstance read_instance(std::istream& is) {
     e.connected = r.integer() != 0;
     for (double* v : {&e.soc, &e.capacity_kwh, &e.eta_c, &e.p_min, &e.p_max, &e.soc_target_h, &e.p_meas, &e.priority})
       *v = r.num();
+    if (version >= 2) e.connected_steps = r.num();
     if (e.station < 0 || static_cast<std::size_t>(e.station) >= x.station_plugs.size())
       throw Error("rt_mpc instance: EV station index out of range");
   }
@@ -259,6 +273,7 @@ MpcInstance instance_from_input(const ControllerInput& in, const InstanceOptions
       if (is_evcs) {
         station = static_cast<int>(x.station_plugs.size());
         x.station_plugs.push_back(static_cast<int>(pts.size()));
+        x.station_p_max.push_back(pts.empty() ? kInfinity : pts.front().group_p_max_kw);
       }
       for (std::size_t i = 0; i < pts.size(); ++i) {
         const PointStatus& s = pts[i];
@@ -305,6 +320,9 @@ MpcInstance instance_from_input(const ControllerInput& in, const InstanceOptions
                                                             x.horizon, in.dt_s)
                                        : kNaN;
           e.p_meas = s.p_kw;
+          // The declared departure, in horizon steps: the EV is gone after it.
+          if (s.connected && std::isfinite(s.departure_s))
+            e.connected_steps = std::max(0.0, (s.departure_s - in.t_s) / in.dt_s);
           e.priority = s.connected ? ev_priority(e.soc, s.soc_target, e.capacity_kwh, e.eta_c, e.p_max, in.t_s,
                                                  s.departure_s)
                                    : 0.0;

@@ -61,6 +61,10 @@ struct EvPoint {
   /// Tie-break priority in [0, 1] (README): 0.9 x the share of the time to departure the plug
   /// needs at p_max to reach the full target, + 0.1 x (1 - SoC).
   double priority = 0.0;
+  /// Horizon steps the EV is still connected, from its declared departure: steps j with
+  /// j + 1 <= connected_steps fully, the step containing the departure for the fraction left, none
+  /// after (inf: no departure within the horizon, or none declared).
+  double connected_steps = kInfinity;
 };
 
 struct MpcInstance {
@@ -77,6 +81,9 @@ struct MpcInstance {
   std::vector<BessPoint> bess;
   std::vector<EvPoint> evs;
   std::vector<int> station_plugs;   ///< L_i of every station
+  /// Per station: the most its plugs may draw together, kW (PointStatus::group_p_max_kw; inf:
+  /// none).
+  std::vector<double> station_p_max;
 
   /// Grid model in port order (columns 2 n_ports); ignored when !grid_valid (copper plate:
   /// p0 = sum of port powers, no other grid constraint).

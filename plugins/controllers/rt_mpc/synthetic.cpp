@@ -36,6 +36,7 @@ MpcInstance make_ell_like_instance(std::uint64_t seed, const SyntheticOptions& o
   b2.s_max = 25; b2.p_meas = U(-5, 5);
   x.bess = {b1, b2};
   x.station_plugs = {5, 3};
+  x.station_p_max = {172, 32};  // EVCS1 and EVCS2 of the ELL grid
   const double pmax1[5] = {43, 22, 150, 150, 150}, pmax2[3] = {22, 22, 10};
   for (int s = 0; s < 2; ++s) {
     const int L = x.station_plugs[static_cast<std::size_t>(s)];

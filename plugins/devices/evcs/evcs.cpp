@@ -205,6 +205,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
       s.name = p.name;
       s.controllable_p = true;
       s.p_kw = p.p_kw;
+      s.group_p_max_kw = station_max_;
       s.connected = p.ev >= 0;
       if (p.ev >= 0) {
         const Ev& ev = evs_[static_cast<std::size_t>(p.ev)];

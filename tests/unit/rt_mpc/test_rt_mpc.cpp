@@ -270,6 +270,87 @@ TEST(RtMpcInstance, WriteReadRoundTripGivesTheSameLp) {
   EXPECT_THROW(read_instance(bad), Error);
 }
 
+TEST(RtMpcInstance, AnEvLeavesTheHorizonAtItsDeclaredDeparture) {
+  SyntheticOptions o;
+  o.horizon = 6;
+  MpcInstance x = make_ell_like_instance(3, o);
+  std::size_t leaving = x.evs.size();
+  for (std::size_t i = 0; i < x.evs.size(); ++i)
+    if (x.evs[i].connected && x.evs[i].p_max > 1.0) leaving = i;
+  ASSERT_LT(leaving, x.evs.size());
+  EvPoint& e = x.evs[leaving];
+  e.p_min = 0.5 * e.p_max;  // it would draw at least this much while connected
+  e.connected_steps = 2.5;  // gone in the middle of the third step
+  Formulation f = build_lp(x);
+  ASSERT_FALSE(f.infeasible) << f.infeasible_detail;
+  Both r = solve_both(f.lp);
+  ASSERT_EQ(r.clp.status, LpStatus::Optimal) << r.clp.detail;
+  const MpcSolution s = extract_solution(x, f, r.clp.x);
+  const auto& p = s.ev_p_traj[leaving];
+  EXPECT_GE(p[1], e.p_min - 1e-6);
+  EXPECT_LE(p[2], 0.5 * e.p_max + 1e-6);  // half a step connected: half the power on average
+  EXPECT_GE(p[2], 0.5 * e.p_min - 1e-6);
+  for (std::size_t j = 3; j < p.size(); ++j) EXPECT_NEAR(p[j], 0.0, 1e-9) << "step " << j;
+  // The same EV without a declared departure draws at least p_min to the horizon's end.
+  e.connected_steps = kInfinity;
+  Formulation g = build_lp(x);
+  const MpcSolution t = extract_solution(x, g, make_backend("clp")->solve(g.lp).x);
+  EXPECT_GE(t.ev_p_traj[leaving].back(), e.p_min - 1e-6);
+}
+
+TEST(RtMpcInstance, AStationDrawsAtMostItsLimitAtEveryStep) {
+  SyntheticOptions o;
+  o.horizon = 5;
+  MpcInstance x = make_ell_like_instance(5, o);
+  // Every plug of station 0 connected and asking for its full target: the plugs together could
+  // draw 515 kW; the station gives 172 kW.
+  double could = 0;
+  for (EvPoint& e : x.evs) {
+    if (e.station != 0) continue;
+    e.connected = true;
+    e.p_min = 0.0;
+    e.p_max = 100.0;
+    e.soc = 0.2;
+    e.soc_target_h = 0.9;
+    could += e.p_max;
+  }
+  ASSERT_GT(could, 172.0);
+  x.p_disp_kw = 2000.0;  // a plan that asks for all the consumption the site can make
+  x.past_error_kwh = 0.0;
+  x.grid_valid = false;  // no grid rows: only the station limit can hold the plugs back
+  x.station_p_max[0] = 172.0;
+  Formulation f = build_lp(x);
+  ASSERT_FALSE(f.infeasible) << f.infeasible_detail;
+  Both r = solve_both(f.lp);
+  for (const LpResult* res : {&r.clp, &r.ipopt}) {
+    ASSERT_EQ(res->status, LpStatus::Optimal) << res->detail;
+    const MpcSolution s = extract_solution(x, f, res->x);
+    for (int j = 0; j < x.horizon; ++j) {
+      double sum = 0;
+      for (std::size_t i = 0; i < x.evs.size(); ++i)
+        if (x.evs[i].station == 0) sum += s.ev_p_traj[i][static_cast<std::size_t>(j)];
+      EXPECT_LE(sum, 172.0 + 1e-4) << "step " << j;
+    }
+  }
+  // Without the limit the same plugs draw more than 172 kW: the row is what holds them.
+  x.station_p_max[0] = kInfinity;
+  Formulation g = build_lp(x);
+  const MpcSolution u = extract_solution(x, g, make_backend("clp")->solve(g.lp).x);
+  double most = 0;
+  for (int j = 0; j < x.horizon; ++j) {
+    double sum = 0;
+    for (std::size_t i = 0; i < x.evs.size(); ++i)
+      if (x.evs[i].station == 0) sum += u.ev_p_traj[i][static_cast<std::size_t>(j)];
+    most = std::max(most, sum);
+  }
+  EXPECT_GT(most, 172.0 + 1.0);
+  // Instances are written as version 2; the stored recordings are version 1 (read with no
+  // departure and no station limit, RtMpcBackends.SameOptimumOnTheStoredProblems).
+  std::stringstream ss;
+  write_instance(ss, x);
+  EXPECT_EQ(ss.str().rfind("rt_mpc_instance 2\n", 0), 0u);
+}
+
 TEST(RtMpcInstance, TargetIsInterpolatedToTheHorizonEnd) {
   // 10 steps of 30 s = 300 s of the 3000 s left: a tenth of the way to the target.
   EXPECT_NEAR(interpolate_target(0.2, 0.8, 0.0, 3000.0, 10, 30.0), 0.26, 1e-12);
