@@ -554,22 +554,17 @@ nlohmann::ordered_json Simulation::Impl::metrics_json(const std::string& status,
   j["control_steps"] = k;
   j["physics_steps"] = phys_steps;
   j["controller"] = metrics.section();
-  if (no_control) {
-    j["no_control"] = *no_control;
+  // A counterfactual's section and the factors by which the controller's tracking beats it.
+  auto against = [&](const char* name, const char* factors, const nlohmann::ordered_json& other) {
+    j[name] = other;
     auto ratio = [&](const char* key) {
-      const double c = j["controller"]["tracking"][key], n = (*no_control)["tracking"][key];
+      const double c = j["controller"]["tracking"][key], n = other["tracking"][key];
       return c > 0 ? nlohmann::ordered_json(n / c) : nlohmann::ordered_json();
     };
-    j["improvement"] = {{"rmse", ratio("rmse_kw")}, {"aee", ratio("aee_kwh")}, {"mae", ratio("mae_kw")}};
-  }
-  if (no_control_paper) {
-    j["no_control_paper"] = *no_control_paper;
-    auto ratio = [&](const char* key) {
-      const double c = j["controller"]["tracking"][key], n = (*no_control_paper)["tracking"][key];
-      return c > 0 ? nlohmann::ordered_json(n / c) : nlohmann::ordered_json();
-    };
-    j["improvement_paper"] = {{"rmse", ratio("rmse_kw")}, {"aee", ratio("aee_kwh")}, {"mae", ratio("mae_kw")}};
-  }
+    j[factors] = {{"rmse", ratio("rmse_kw")}, {"aee", ratio("aee_kwh")}, {"mae", ratio("mae_kw")}};
+  };
+  if (no_control) against("no_control", "improvement", *no_control);
+  if (no_control_paper) against("no_control_paper", "improvement_paper", *no_control_paper);
   // Wall-clock figures (and controller.solver.*_ms): what differs between identical runs.
   const DurationStats& cm = metrics.controller_ms();
   j["timing"] = {{"wall_s", wall_s},
