@@ -40,6 +40,8 @@ check "validate --seed applies the seed" "grep -q 'seed 42)' '$WORK/val.txt'"
 "$EVGRID" validate scenarios/default.toml --set controller.nothing=1 > /dev/null 2> "$WORK/set.err"
 check "a bad --set exits 2" "[ $? -eq 2 ]"
 check "a bad --set is reported at the argument" "grep -q '^evgrid: --set controller.nothing=1: unknown key' '$WORK/set.err'"
+"$EVGRID" validate scenarios/default.toml --seed abc > /dev/null 2> "$WORK/seed.err"
+check "a bad --seed exits 2 naming it" "[ $? -eq 2 ] && grep -q '^evgrid: --seed abc: expected a non-negative integer' '$WORK/seed.err'"
 "$EVGRID" run scenarios/default.toml -q -o "$WORK/nolog" --set output.lcm_log=false --set counterfactual.enabled=false
 check "run with --set output.lcm_log=false writes no LCM log" "[ -e '$WORK/nolog/metrics.json' ] && [ ! -e '$WORK/nolog/run.lcmlog' ]"
 check "run with counterfactual.enabled=false has no no_control section" "! grep -q no_control '$WORK/nolog/metrics.json'"

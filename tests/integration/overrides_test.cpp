@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "evgrid/engine/scenario.hpp"
+#include "evgrid/engine/simulation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,7 +20,7 @@ const fs::path kDay1 = kSrc / "scenarios/ell-day1.toml";
 
 std::string error_of(const fs::path& file, const evgrid::ScenarioOverrides& o) {
   try {
-    evgrid::load_scenario(file, o);
+    evgrid::Simulation sim(evgrid::load_scenario(file, o));  // plugins check their parameters here
   } catch (const evgrid::InputError& e) {
     return e.what();
   }
@@ -90,6 +91,8 @@ TEST(Overrides, BadSetValuesNameTheArgument) {
            {"days", "--set days: expected KEY=VALUE"},
            {"devices.evcs1.plugs[0].p_max_kw=1", "array elements cannot be set"},
            {"traces.office_a.file=nowhere.csv", "--set traces.office_a.file=nowhere.csv: traces.office_a.file = \"nowhere.csv\": file not found"},
+           {"clock.control_step_s=31", "--set clock.control_step_s=31: clock: control_step_s = 31 is not a whole multiple"},
+           {"devices.bess1.soc_init=0.95", "--set devices.bess1.soc_init=0.95: devices.bess1 (plugin bess): soc_init: must be inside"},
        }) {
     const std::string msg = error_of(kDay1, set({c.kv}));
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.kv << " gave: " << msg;
@@ -118,6 +121,15 @@ TEST(Overrides, AMissingPluginPathIsAnError) {
 }
 
 TEST(ResolvedScenario, HoldsEveryDefaultAndLoadsAgainToItself) {
+  // The ELL scenario too: its PV devices write optional trace parameters out as "".
+  for (const char* name : {"ell-day1", "ell-multiday"}) {
+    evgrid::Scenario ell = evgrid::load_scenario(kSrc / "scenarios" / (std::string(name) + ".toml"));
+    const fs::path d = fs::temp_directory_path() / ("evgrid-resolved-" + std::string(name) + std::to_string(getpid()));
+    fs::create_directories(d);
+    std::ofstream(d / "resolved.toml") << ell.resolved_toml;
+    EXPECT_NO_THROW(evgrid::load_scenario(d / "resolved.toml")) << name;
+    fs::remove_all(d);
+  }
   evgrid::Scenario sc = evgrid::load_scenario(kSrc / "scenarios/default.toml");
   for (const char* want : {"v_min_pu = 0.95", "v_max_pu = 1.05", "lcm_log = true", "record_every = 1",
                            "[counterfactual]", "controller = 'uncontrolled'", "enabled = true", "time_column = 'time'",

@@ -1,6 +1,8 @@
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 
@@ -58,7 +60,8 @@ void print_summary(const Scenario& sc, const RunSummary& s) {
     for (std::size_t c = 1; c < r.size(); ++c) std::printf(" %14s", r[c].c_str());
     std::printf("\n");
   }
-  std::printf("\n  wall time %.2f s; run directory %s\n", s.wall_s, s.run_dir.c_str());
+  std::printf("\n  wall time %.2f s; run directory %s (report: %s)\n", s.wall_s, s.run_dir.c_str(),
+              (s.run_dir / "report.html").c_str());
 }
 
 Scenario load_or_fail(const std::string& file, const ScenarioOverrides& o) {
@@ -74,7 +77,7 @@ struct OverrideOptions {
   std::string controller;
   std::vector<std::string> set;
   std::vector<std::string> plugin_path;
-  std::int64_t seed = -1;
+  std::string seed;
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--controller", controller,
@@ -85,14 +88,21 @@ struct OverrideOptions {
                     "days=2, devices.bess1.capacity_kwh=500); repeatable, applied in order")
         ->type_name("KEY=VALUE");
     cmd->add_option("--seed", seed, "The scenario's seed (every plugin instance's seed derives from it)")
-        ->check(CLI::NonNegativeNumber);
+        ->type_name("N");
     cmd->add_option("--plugin-path", plugin_path, "Search this plugin folder first (repeatable; must exist)");
   }
   ScenarioOverrides overrides() const {
     ScenarioOverrides o;
     o.controller = controller;
     o.set = set;
-    if (seed >= 0) o.seed = static_cast<std::uint64_t>(seed);
+    if (!seed.empty()) {
+      std::uint64_t v = 0;
+      const char* end = seed.data() + seed.size();
+      auto [ptr, ec] = std::from_chars(seed.data(), end, v);
+      if (ec != std::errc() || ptr != end || v > static_cast<std::uint64_t>(INT64_MAX))
+        fail("--seed " + seed + ": expected a non-negative integer (0 .. 9223372036854775807)", 2);
+      o.seed = v;
+    }
     o.plugin_path.assign(plugin_path.begin(), plugin_path.end());
     return o;
   }

@@ -144,7 +144,9 @@ bool ParamSet::given(const std::string& name) const {
 
 SourceLocation ParamSet::location(const std::string& name) const {
   auto it = where_.find(name);
-  if (it != where_.end() && it->second.line > 0) return it->second;
+  // A value's own line, or the command-line argument (--set, no line) that gave it.
+  if (it != where_.end() && (it->second.line > 0 || (!it->second.file.empty() && it->second.file != table_location_.file)))
+    return it->second;
   return table_location_;
 }
 

@@ -119,6 +119,8 @@ std::vector<std::vector<std::string>> metrics_table(const std::string& text) {
   auto row = [&](const char* label, const char* sect, const char* key, const char* fmt) {
     auto get = [&](const char* who) -> std::string {
       if (!m.contains(who) || !m[who].contains(sect) || !m[who][sect].contains(key) || m[who][sect][key].is_null()) return "-";
+      // Solve times of a run without an optimizer: none, not zero.
+      if (std::string(sect) == "solver" && std::string(key) != "failures" && m[who][sect].value("solves", 0) == 0) return "-";
       return num(m[who][sect][key].get<double>(), fmt);
     };
     t.push_back({label, get("controller")});

@@ -198,9 +198,11 @@ class Reader {
       if (fs::is_regular_file(abs, ec)) return abs;
     std::string looked;
     for (const fs::path& abs : tried) looked += (looked.empty() ? "" : ", ") + abs.string();
+    const bool from_cli = raw(n) != nullptr || where(n).file != file_;
     fail(n, what + " = \"" + p.string() + "\": file not found (looked for " + looked +
-                "); expected an existing file, relative to the scenario file or to a data folder "
-                "(data_path, EVGRID_DATA_PATH, the installed data folder)");
+                "); expected an existing file, relative to " +
+                (from_cli ? "the working directory (a command-line value)" : "the scenario file") +
+                " or to a data folder (data_path, EVGRID_DATA_PATH, the installed data folder)");
   }
 
  private:
@@ -348,13 +350,17 @@ ParamSet::Value to_value(const Reader& r, const toml::node& n, const ParamSpec& 
       return v;
     }
     case ParamType::Path:
-      if (from_default && n.is_string() && n.as_string()->get().empty()) return std::string();  // optional: none
+      // "" is "none" for an optional path (default ""), given or defaulted.
+      if ((from_default || spec.default_value == "\"\"") && n.is_string() && n.as_string()->get().empty())
+        return std::string();
       return r.existing_file(n, where + "." + spec.name).string();
     case ParamType::Trace: {
       const std::string* text = r.as_text(n);
       if (text == nullptr) return bad_type();
       std::string v = *text;
-      if (v.empty() && from_default) return v;
+      // "" is "none" for an optional trace (default ""), given or defaulted (the resolved
+      // scenario writes it out).
+      if (v.empty() && (from_default || spec.default_value == "\"\"")) return v;
       if (!traces.count(v)) {
         std::vector<std::string> names(traces.begin(), traces.end());
         r.fail(n, where + "." + spec.name + " = \"" + v +
@@ -651,22 +657,23 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     double q = a / b;
     return q >= 1 && std::fabs(q - std::round(q)) < 1e-9;
   };
-  auto clock_line = [&](const char* key) {
-    if (const toml::node* n = clock->get(key)) return line_of(*n);
-    return root.get("clock") ? line_of(*root.get("clock")) : 1;
+  // At the key's line, or at the --set argument that gave it; else at the [clock] table.
+  auto clock_fail = [&](const char* key, const std::string& msg) {
+    if (const toml::node* n = clock->get(key)) r.fail(*n, msg);
+    r.fail(root.get("clock") ? line_of(*root.get("clock")) : 1, msg);
   };
   if (!multiple(sc.dt_ctrl_s, sc.dt_phys_s)) {
-    r.fail(clock_line("control_step_s"), "clock: control_step_s = " + fmt_num(sc.dt_ctrl_s) +
+    clock_fail("control_step_s", "clock: control_step_s = " + fmt_num(sc.dt_ctrl_s) +
                            " is not a whole multiple of physics_step_s = " + fmt_num(sc.dt_phys_s) +
                            "; expected control_step_s = n x physics_step_s");
   }
   if (!multiple(sc.dispatch_period_s, sc.dt_ctrl_s)) {
-    r.fail(clock_line("dispatch_period_s"), "clock: dispatch_period_s = " + fmt_num(sc.dispatch_period_s) +
+    clock_fail("dispatch_period_s", "clock: dispatch_period_s = " + fmt_num(sc.dispatch_period_s) +
                            " is not a whole multiple of control_step_s = " + fmt_num(sc.dt_ctrl_s) +
                            "; expected dispatch_period_s = n x control_step_s");
   }
   if (!multiple(86400.0, sc.dispatch_period_s)) {
-    r.fail(clock_line("dispatch_period_s"), "clock: dispatch_period_s = " + fmt_num(sc.dispatch_period_s) +
+    clock_fail("dispatch_period_s", "clock: dispatch_period_s = " + fmt_num(sc.dispatch_period_s) +
                            " does not divide a day (86400 s) evenly; expected e.g. 300");
   }
   {
