@@ -60,6 +60,10 @@ struct PointStatus {
                                   ///< what is admissible now); NaN: not declared
   double group_p_max_kw = kInf;   ///< the most all points of this device may draw together (a
                                   ///< charging station's limit), the same on every point; inf: none
+  double p_step_kw = 0.0;         ///< resolution of a p command (an AC plug: the power of one
+                                  ///< pilot-current step); 0: continuous
+  double p_on_min_kw = 0.0;       ///< the smallest p > 0 the point can take (an AC plug: the 6 A
+                                  ///< minimum); a command below it pauses the point; 0: none
   double soc = kNaN;              ///< state of charge, fraction
   double soc_min = kNaN;          ///< SoC window (BESS)
   double soc_max = kNaN;

@@ -27,6 +27,8 @@ evgrid_lcm::point_status_t to_lcm(const PointStatus& p) {
   m.s_max_kva = p.s_max_kva;
   m.p_rated_kw = p.p_rated_kw;
   m.group_p_max_kw = p.group_p_max_kw;
+  m.p_step_kw = p.p_step_kw;
+  m.p_on_min_kw = p.p_on_min_kw;
   m.soc = p.soc;
   m.soc_min = p.soc_min;
   m.soc_max = p.soc_max;
@@ -53,6 +55,8 @@ PointStatus from_lcm(const evgrid_lcm::point_status_t& m) {
   p.s_max_kva = m.s_max_kva;
   p.p_rated_kw = m.p_rated_kw;
   p.group_p_max_kw = m.group_p_max_kw;
+  p.p_step_kw = m.p_step_kw;
+  p.p_on_min_kw = m.p_on_min_kw;
   p.soc = m.soc;
   p.soc_min = m.soc_min;
   p.soc_max = m.soc_max;

@@ -129,11 +129,33 @@ void MpcController::fill_from_solution(const MpcInstance& inst, const MpcSolutio
     const EvPoint& e = inst.evs[i];
     if (Setpoint* sp = at(e.device, e.point)) {
       sp->p_kw = e.connected ? std::clamp(s.ev_p[i], e.p_min, std::max(e.p_min, e.p_max)) : 0.0;
-      // q_evcs = 0: the model gives plugs no q; a q setpoint only where the plug takes one
       const PointStatus& st = in.status[static_cast<std::size_t>(e.device)][static_cast<std::size_t>(e.point)];
+      // The LP's power is continuous; the plug takes steps from a minimum (AC: the pilot's 1 A
+      // steps from 6 A): send the nearest command it can follow (README, "Not modelled").
+      sp->p_kw = realizable_command(sp->p_kw, st);
+      // q_evcs = 0: the model gives plugs no q; a q setpoint only where the plug takes one
       if (st.controllable_q) sp->q_kvar = 0.0;
     }
   }
+}
+
+double realizable_command(double p, const PointStatus& st) {
+  if (!(st.p_step_kw > 0.0) && !(st.p_on_min_kw > 0.0)) return p;
+  const double hi = std::max(st.p_min_kw, st.p_max_kw);
+  if (p <= 0.0) return std::max(p, st.p_min_kw);
+  if (st.p_on_min_kw > 0.0 && p < st.p_on_min_kw) {
+    // Below the minimum: pause, or the minimum, whichever is nearer (and admissible).
+    const bool up = p >= 0.5 * st.p_on_min_kw && st.p_on_min_kw <= hi + 1e-9 && st.p_min_kw <= 0.0;
+    return up ? st.p_on_min_kw : std::max(0.0, st.p_min_kw);
+  }
+  if (st.p_step_kw > 0.0) {
+    double n = std::round(p / st.p_step_kw);
+    while (n > 0 && n * st.p_step_kw > hi + 1e-9) n -= 1;  // never above the admissible maximum
+    const double q = n * st.p_step_kw;
+    if (st.p_on_min_kw > 0.0 && q < st.p_on_min_kw - 1e-9) return st.p_on_min_kw <= hi + 1e-9 ? st.p_on_min_kw : 0.0;
+    return q;
+  }
+  return p;
 }
 
 void MpcController::fill_previous(const ControllerInput& in, ControllerOutput& out) {

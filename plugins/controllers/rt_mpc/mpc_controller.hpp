@@ -35,6 +35,11 @@ struct StepReport {
   int lp_rows = 0, lp_cols = 0, rows_dropped = 0;
 };
 
+/// The command nearest to p that a point with a command resolution (PointStatus::p_step_kw) and
+/// a minimum (p_on_min_kw) can follow: 0 or the minimum below the minimum, else the nearest
+/// multiple of the step, never above the admissible maximum. p itself for a continuous point.
+double realizable_command(double p, const PointStatus& st);
+
 class MpcController {
  public:
   explicit MpcController(ControllerConfig cfg);

@@ -214,6 +214,11 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
         s.soc_target = ev.s.soc_target;
         s.departure_s = ev.s.departure_s;
         s.charge_efficiency = eta_;
+        if (p.ac) {  // the pilot signal: steps of current_step_a from min_current_a
+          const double per_amp = phases_of(p, ev) * v_ / 1000.0;
+          s.p_step_kw = per_amp * i_step_;
+          s.p_on_min_kw = per_amp * i_min_;
+        }
         s.p_max_kw = slot[i] ? std::min(quantize(p, ev, accept_kw(p, ev)), station_max_) : 0.0;
       }
       out.push_back(s);

@@ -351,6 +351,25 @@ TEST(RtMpcInstance, AStationDrawsAtMostItsLimitAtEveryStep) {
   EXPECT_EQ(ss.str().rfind("rt_mpc_instance 2\n", 0), 0u);
 }
 
+TEST(RtMpcController, AcPlugCommandsAreStepsFromTheMinimumCurrent) {
+  // A three-phase AC plug at 230 V: 0.69 kW per ampere, 6 A = 4.14 kW, at most 22 kW now.
+  PointStatus st;
+  st.controllable_p = true;
+  st.p_min_kw = 0.0;
+  st.p_max_kw = 22.0;
+  st.p_step_kw = 0.69;
+  st.p_on_min_kw = 4.14;
+  EXPECT_DOUBLE_EQ(evgrid::rt_mpc::realizable_command(0.0, st), 0.0);
+  EXPECT_DOUBLE_EQ(evgrid::rt_mpc::realizable_command(1.9, st), 0.0);    // nearer to pausing
+  EXPECT_DOUBLE_EQ(evgrid::rt_mpc::realizable_command(2.2, st), 4.14);   // nearer to 6 A
+  EXPECT_NEAR(evgrid::rt_mpc::realizable_command(10.0, st), 14 * 0.69, 1e-12);  // 14 A
+  EXPECT_NEAR(evgrid::rt_mpc::realizable_command(21.9, st), 31 * 0.69, 1e-12);  // 32 A = 22.08 > 22
+  // A continuous point (DC, a battery) keeps the LP's value.
+  PointStatus dc = st;
+  dc.p_step_kw = dc.p_on_min_kw = 0.0;
+  EXPECT_DOUBLE_EQ(evgrid::rt_mpc::realizable_command(10.1234, dc), 10.1234);
+}
+
 TEST(RtMpcInstance, TargetIsInterpolatedToTheHorizonEnd) {
   // 10 steps of 30 s = 300 s of the 3000 s left: a tenth of the way to the target.
   EXPECT_NEAR(interpolate_target(0.2, 0.8, 0.0, 3000.0, 10, 30.0), 0.26, 1e-12);
