@@ -156,6 +156,11 @@ TEST(EllInformation, RtMpcDecisionsChangeWithTheMeasurementNoiseOnly) {
                                             with({"estimator.plugin=noisy", "estimator.p_std_kw=20"}));
   for (const auto* m : {&ideal, &zero, &noisy}) ASSERT_EQ((*m)["status"], "finished");
   EXPECT_EQ(ideal["controller"]["tracking"], zero["controller"]["tracking"]);
+  // The estimation errors are measured: none for ideal, the noise's standard deviation for noisy.
+  EXPECT_EQ(ideal["controller"]["estimation"]["p0_rmse_kw"].get<double>(), 0.0);
+  EXPECT_EQ(ideal["controller"]["estimation"]["v_max_pu"].get<double>(), 0.0);
+  EXPECT_NEAR(noisy["controller"]["estimation"]["p0_rmse_kw"].get<double>(), 20.0, 1.0);
+  EXPECT_NEAR(noisy["controller"]["estimation"]["v_rmse_pu"].get<double>(), 0.001, 1e-4);  // noisy's default
   const double r_ideal = ideal["controller"]["tracking"]["rmse_kw"], r_noisy = noisy["controller"]["tracking"]["rmse_kw"];
   EXPECT_GT(r_noisy, r_ideal * 1.5) << r_noisy << " vs " << r_ideal;
   // The setpoints themselves differ: the batteries' power is another time series.

@@ -74,6 +74,23 @@ void MetricsObserver::on_control_step(const ControlStepRecord& r) {
       }
     }
   }
+  if (r.measured != nullptr && r.estimate != nullptr) {
+    // What the estimator made of the last control step: GCP power and device-bus voltages.
+    const double e = r.estimate->gcp_p_kw - r.measured->grid.gcp_p_kw;
+    est_p0_sq_ += e * e;
+    ++est_p0_n_;
+    const auto& tv = r.measured->grid.device_voltages;
+    const auto& ev = r.estimate->device_voltages;
+    for (std::size_t d = 0; d < tv.size() && d < ev.size(); ++d) {
+      for (int ph = 0; ph < kPhases; ++ph) {
+        const double a = tv[d].v_pu[static_cast<std::size_t>(ph)], b = ev[d].v_pu[static_cast<std::size_t>(ph)];
+        if (!std::isfinite(a) || !std::isfinite(b)) continue;
+        est_v_sq_ += (b - a) * (b - a);
+        est_v_max_ = std::max(est_v_max_, std::fabs(b - a));
+        ++est_v_n_;
+      }
+    }
+  }
   ctrl_ms_.ms.push_back(r.controller_ms);
   if (r.requested != nullptr) {
     if (!std::isnan(r.requested->solve_ms)) solve_ms_.ms.push_back(r.requested->solve_ms);
@@ -173,6 +190,9 @@ nlohmann::ordered_json MetricsObserver::section() const {
                {"linearization_error_rms_pu",
                 num(n ? std::sqrt(model_.linearization_error_sq_sum / static_cast<double>(n)) : kNaN)},
                {"max_solver_iterations", max_iterations_}};
+  j["estimation"] = {{"p0_rmse_kw", est_p0_n_ ? std::sqrt(est_p0_sq_ / static_cast<double>(est_p0_n_)) : 0.0},
+                     {"v_rmse_pu", est_v_n_ ? std::sqrt(est_v_sq_ / static_cast<double>(est_v_n_)) : 0.0},
+                     {"v_max_pu", est_v_max_}};
   j["actuation"] = {{"clippings", clippings_}};
   j["solver"] = {{"solves", solve_ms_.ms.size()},
                  {"failures", solver_failures_},

@@ -79,6 +79,9 @@ class MetricsObserver final : public RunObserver {
   // Control.
   std::int64_t clippings_ = 0, solver_failures_ = 0;
   DurationStats ctrl_ms_, solve_ms_;
+  // Estimation: the estimate against the measured truth, every control step.
+  double est_p0_sq_ = 0, est_v_sq_ = 0, est_v_max_ = 0;
+  std::int64_t est_p0_n_ = 0, est_v_n_ = 0;
   // EV sessions.
   std::int64_t ev_sessions_ = 0, ev_met_ = 0;
   double ev_unmet_kwh_ = 0;

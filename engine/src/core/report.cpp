@@ -141,6 +141,8 @@ std::vector<std::vector<std::string>> metrics_table(const std::string& text) {
   row("voltage violations (node-steps)", "grid", "voltage_violations", "%.0f");
   row("current violations (line-steps)", "grid", "current_violations", "%.0f");
   row("linearization error max, pu", "grid", "linearization_error_max_pu", "%.2e");
+  row("estimation error GCP (RMS), kW", "estimation", "p0_rmse_kw", "%.3f");
+  row("estimation error voltage (RMS), pu", "estimation", "v_rmse_pu", "%.2e");
   row("GCP energy, kWh", "energy", "gcp_kwh", "%.2f");
   row("grid losses, kWh", "energy", "losses_kwh", "%.2f");
   row("setpoints clipped", "actuation", "clippings", "%.0f");
