@@ -30,6 +30,18 @@ struct PhasePower {
   double q_total_kvar() const { return q_kvar[0] + q_kvar[1] + q_kvar[2]; }
 };
 
+/// The mean power over two consecutive intervals of lengths da and db (da + db > 0): a step
+/// advanced in two parts (a setpoint that arrives inside it).
+inline PhasePower time_weighted_mean(const PhasePower& a, double da, const PhasePower& b, double db) {
+  PhasePower out;
+  const double d = da + db;
+  for (int ph = 0; ph < kPhases; ++ph) {
+    out.p_kw[ph] = (a.p_kw[ph] * da + b.p_kw[ph] * db) / d;
+    out.q_kvar[ph] = (a.q_kvar[ph] * da + b.q_kvar[ph] * db) / d;
+  }
+  return out;
+}
+
 /// Voltage seen by a device at its bus: magnitude per phase, per unit of the bus's L-N base.
 /// 1.0 on every phase on the copper-plate grid; NaN on phases the device does not connect to.
 struct PortVoltage {

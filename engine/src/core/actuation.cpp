@@ -19,30 +19,22 @@ void clip_setpoints(const std::string& device, const std::vector<PointStatus>& s
     const PointStatus& p = st[i];
     const std::string point = p.name.empty() ? "" : "." + p.name;
     char buf[160];
-    if (!std::isnan(s.p_kw)) {
-      if (!p.controllable_p) {
-        note("p" + point + ": not controllable, setpoint dropped");
-        s.p_kw = kNaN;
-      } else if (s.p_kw < p.p_min_kw || s.p_kw > p.p_max_kw) {
-        double c = std::clamp(s.p_kw, p.p_min_kw, p.p_max_kw);
-        std::snprintf(buf, sizeof buf, "p%s: %.6g kW outside [%.6g, %.6g], set to %.6g",
-                      point.c_str(), s.p_kw, p.p_min_kw, p.p_max_kw, c);
+    // A quantity the point does not let the controller set is dropped; else it is clamped.
+    auto bound = [&](double& v, bool controllable, double lo, double hi, const char* what, const char* unit) {
+      if (std::isnan(v)) return;
+      if (!controllable) {
+        note(what + point + ": not controllable, setpoint dropped");
+        v = kNaN;
+      } else if (v < lo || v > hi) {
+        const double c = std::clamp(v, lo, hi);
+        std::snprintf(buf, sizeof buf, "%s%s: %.6g %s outside [%.6g, %.6g], set to %.6g", what, point.c_str(), v,
+                      unit, lo, hi, c);
         note(buf);
-        s.p_kw = c;
+        v = c;
       }
-    }
-    if (!std::isnan(s.q_kvar)) {
-      if (!p.controllable_q) {
-        note("q" + point + ": not controllable, setpoint dropped");
-        s.q_kvar = kNaN;
-      } else if (s.q_kvar < p.q_min_kvar || s.q_kvar > p.q_max_kvar) {
-        double c = std::clamp(s.q_kvar, p.q_min_kvar, p.q_max_kvar);
-        std::snprintf(buf, sizeof buf, "q%s: %.6g kvar outside [%.6g, %.6g], set to %.6g",
-                      point.c_str(), s.q_kvar, p.q_min_kvar, p.q_max_kvar, c);
-        note(buf);
-        s.q_kvar = c;
-      }
-    }
+    };
+    bound(s.p_kw, p.controllable_p, p.p_min_kw, p.p_max_kw, "p", "kW");
+    bound(s.q_kvar, p.controllable_q, p.q_min_kvar, p.q_max_kvar, "q", "kvar");
     if (std::isfinite(p.s_max_kva) && (!std::isnan(s.p_kw) || !std::isnan(s.q_kvar))) {
       double pp = std::isnan(s.p_kw) ? p.p_kw : s.p_kw;
       double qq = std::isnan(s.q_kvar) ? p.q_kvar : s.q_kvar;

@@ -117,6 +117,10 @@ bool looks_like_shared_library(const fs::path& p) {
 std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& file) {
   const std::string problem = entry_point_problem(file);
   if (!problem.empty()) throw PluginError(file.string() + ": " + problem);
+  return load(file);
+}
+
+std::shared_ptr<PluginLibrary> PluginLibrary::load(const fs::path& file) {
   std::shared_ptr<PluginLibrary> lib(new PluginLibrary());
   lib->file_ = file;
   lib->handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -249,13 +253,17 @@ void PluginHost::scan() {
     }
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) {
-      const std::string why = entry_point_problem(f);
+      const std::string why = entry_point_problem(f);  // the file's symbols, read once
       if (why.rfind("not an evgrid plugin", 0) == 0) {
         skipped_.push_back({f, why});
         continue;
       }
+      if (!why.empty()) {  // the entry point of another API version
+        problems_.push_back({f, f.string() + ": " + why});
+        continue;
+      }
       try {
-        auto lib = PluginLibrary::open(f);
+        auto lib = PluginLibrary::load(f);
         auto first = std::find_if(libs_.begin(), libs_.end(), [&](const auto& l) {
           return l->kind() == lib->kind() && l->name() == lib->name();
         });

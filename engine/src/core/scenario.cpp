@@ -184,12 +184,12 @@ class Reader {
     const std::string* text = as_text(n);
     if (text == nullptr) fail(n, what + " is " + type_of(n) + "; expected a file path (string)");
     fs::path p = *text;
+    // A --set value is relative to the working directory, like any path on a command line.
+    const bool from_cli = raw(n) != nullptr || where(n).file != file_;
     std::vector<fs::path> tried;
     if (p.is_absolute()) {
       tried.push_back(p.lexically_normal());
     } else {
-      // A --set value is relative to the working directory, like any path on a command line.
-      const bool from_cli = raw(n) != nullptr || where(n).file != file_;
       tried.push_back(((from_cli ? fs::current_path() : dir_) / p).lexically_normal());
       for (const fs::path& d : data_dirs_) tried.push_back((d / p).lexically_normal());
     }
@@ -198,7 +198,6 @@ class Reader {
       if (fs::is_regular_file(abs, ec)) return abs;
     std::string looked;
     for (const fs::path& abs : tried) looked += (looked.empty() ? "" : ", ") + abs.string();
-    const bool from_cli = raw(n) != nullptr || where(n).file != file_;
     fail(n, what + " = \"" + p.string() + "\": file not found (looked for " + looked +
                 "); expected an existing file, relative to " +
                 (from_cli ? "the working directory (a command-line value)" : "the scenario file") +

@@ -429,10 +429,7 @@ void Simulation::Impl::physics(double t, double p_disp) {
         const PhasePower a = devices[i]->step(tp, d1, voltages[i]);
         devices[i]->apply(out.setpoints[i]);
         const PhasePower b = devices[i]->step(t_apply, d2, voltages[i]);
-        for (int ph = 0; ph < kPhases; ++ph) {
-          p.p_kw[ph] = (a.p_kw[ph] * d1 + b.p_kw[ph] * d2) / sc.dt_phys_s;
-          p.q_kvar[ph] = (a.q_kvar[ph] * d1 + b.q_kvar[ph] * d2) / sc.dt_phys_s;
-        }
+        p = time_weighted_mean(a, d1, b, d2);
         pending_apply[i] = false;
       } else {
         p = devices[i]->step(tp, sc.dt_phys_s, voltages[i]);

@@ -252,14 +252,9 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
       if (d1 > 0) a = segment(t, d1);
       commit_pending();
       b = segment(t + d1, dt - d1);
-      evgrid::PhasePower out;
-      for (int ph = 0; ph < 3; ++ph) {
-        out.p_kw[ph] = (a.p_kw[ph] * d1 + b.p_kw[ph] * (dt - d1)) / dt;
-        out.q_kvar[ph] = (a.q_kvar[ph] * d1 + b.q_kvar[ph] * (dt - d1)) / dt;
-      }
-      (void)v;
-      return out;
+      return evgrid::time_weighted_mean(a, d1, b, dt - d1);
     }
+    (void)v;
     return segment(t, dt);
   }
 

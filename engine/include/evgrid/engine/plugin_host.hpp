@@ -35,6 +35,8 @@ enum class PluginKind { Device, Forecaster, Controller, Planner, Estimator };
 const char* kind_name(PluginKind k);  ///< "device", "forecaster", ...
 std::optional<PluginKind> kind_from_name(const std::string& s);
 
+class PluginHost;
+
 /// A loaded plugin library. Keeps the library mapped while alive; instances it created must be
 /// destroyed first (PluginInstance holds a shared_ptr to its library for that reason).
 class PluginLibrary {
@@ -61,6 +63,9 @@ class PluginLibrary {
 
  private:
   PluginLibrary() = default;
+  /// open() without the entry-point check (the caller made it).
+  static std::shared_ptr<PluginLibrary> load(const std::filesystem::path& file);
+  friend class PluginHost;
   static std::vector<ParamSpec> read_specs(const std::filesystem::path& file,
                                            const EvgridParamSpec* specs, uint32_t n, int depth);
   std::filesystem::path file_;
