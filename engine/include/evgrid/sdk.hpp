@@ -33,6 +33,7 @@
 
 #include "evgrid/errors.hpp"
 #include "evgrid/linear_grid_model.hpp"
+#include "evgrid/network_model.hpp"
 #include "evgrid/params.hpp"
 #include "evgrid/plugin.h"
 #include "evgrid/types.hpp"
@@ -62,6 +63,11 @@ struct RunInfo {
   double dispatch_period_s = 300.0;
   std::uint64_t seed = 0;        ///< this instance's seed, derived from the scenario seed and name
   const TraceStore* traces = nullptr;
+  /// The grid's admittance model (null on the copper plate) and the site's measurement channels
+  /// (scenario [measurements]; empty if it declares none), for estimators; see
+  /// evgrid/network_model.hpp. Valid for the whole run.
+  const NetworkModel* network = nullptr;
+  std::span<const MeasurementChannel> channels;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -216,6 +222,12 @@ struct Measurements {
   double t_s = 0.0;              ///< time of the control step the measurements end at
   GridState grid;                ///< GCP power averaged over the last control step, voltages
   std::vector<std::vector<PointStatus>> devices;  ///< status() of every device, scenario order
+  /// Readings of RunInfo::channels, same order (V, A, kVA: evgrid/network_model.hpp), with the
+  /// instruments' errors; empty without [measurements]. `channels`: the latest reading (the
+  /// state at t_s, where the controller decides); `channels_mean`: the mean over the control
+  /// step that ends at t_s (for the GCP power averaged over the step, GridState::gcp_p_kw).
+  std::vector<std::complex<double>> channels;
+  std::vector<std::complex<double>> channels_mean;
 };
 
 /// Turns measurements into the estimated grid state the controller uses.

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -92,6 +93,12 @@ struct GridState {
   double gcp_p_kw = 0.0;          ///< average over the last control step, load convention
   double gcp_q_kvar = 0.0;
   std::vector<PortVoltage> device_voltages;  ///< one per device, in scenario order
+  /// Every node's voltage phasor, V, in the order of NetworkModel::nodes (evgrid/network_model.hpp),
+  /// at the end of the last control step; empty on the copper plate. In Measurements::grid: the
+  /// true state (for the `ideal` estimator and the metrics). In an estimate: the estimated state,
+  /// at which the engine linearizes the grid model for the controller; an estimator that leaves
+  /// it empty gets the model at the true point (and the metrics say so: estimation.v_* NaN).
+  std::vector<std::complex<double>> node_v;
 };
 
 /// A forecast of one device's power over the controller's horizon, load convention.

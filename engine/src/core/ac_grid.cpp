@@ -57,6 +57,7 @@ class AcGrid final : public GridBackend {
                          "devices." + d.name + ": bus '" + d.bus + "' with phases " + d.phases +
                              " is not in grid " + sc.grid.file.string() + ": " + e.what());
       }
+      port.spec = spec;
       port.p.assign(port.phases.size(), 0.0);
       port.q.assign(port.phases.size(), 0.0);
       ids_.push_back(port.id);
@@ -68,6 +69,8 @@ class AcGrid final : public GridBackend {
         if (n >= 1 && n <= 3) nodes_.push_back({b, n});
       }
     }
+    build_network_model(sc);
+    resolve_channels(sc);
   }
 
   std::string name() const override { return name_; }
@@ -133,10 +136,12 @@ class AcGrid final : public GridBackend {
     return r;
   }
 
-  void linearize(LinearGridModel& m, std::string& why) override {
+  void linearize(LinearGridModel& m, std::string& why) override { fill_model(*pf_, m, why); }
+
+  void fill_model(grid::PowerFlow& pf, LinearGridModel& m, std::string& why) {
     grid::LinearGridModel g;
     try {
-      g = grid::compute_sensitivities(*pf_, ids_);
+      g = grid::compute_sensitivities(pf, ids_);
     } catch (const Error& e) {
       m.valid = false;
       why = e.what();
@@ -145,12 +150,12 @@ class AcGrid final : public GridBackend {
     if (m.v_rows.empty() && g.voltage_rows.size() > 0) {
       for (const auto& r : g.voltage_rows) {
         m.v_rows.push_back(r.bus + "." + static_cast<char>('a' + r.node - 1));
-        row_bus_.push_back({pf_->find_bus(r.bus), r.node});
+        row_bus_.push_back({pf.find_bus(r.bus), r.node});
       }
       m.v_min_pu.assign(m.v_rows.size(), v_min_);
       m.v_max_pu.assign(m.v_rows.size(), v_max_);
       std::map<std::string, double> rating;
-      for (const auto& b : pf_->results().branches) rating[b.name] = b.rating_amps;
+      for (const auto& b : model_.branches) rating[b.name] = b.rating_a;
       for (const auto& r : g.current_rows) {
         m.i_rows.push_back(r.branch + "." + static_cast<char>('a' + r.node - 1));
         m.i_max_a.push_back(rating.count(r.branch) ? rating[r.branch] : 0.0);
@@ -177,6 +182,87 @@ class AcGrid final : public GridBackend {
     for (std::size_t r = 0; r < row_bus_.size() && r < v.size(); ++r) v[r] = pf_->voltage_pu(row_bus_[r].first, row_bus_[r].second);
   }
 
+  const NetworkModel* network() const override { return &model_; }
+  std::span<const MeasurementChannel> channels() const override { return channels_; }
+
+  void add_channel_values(std::span<std::complex<double>> sums) const override {
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      const MeasurementChannel& ch = channels_[c];
+      switch (ch.kind) {
+        case MeasurementChannel::Kind::Voltage:
+          sums[c] += pf_->voltage(pf_->node_bus(static_cast<std::size_t>(ch.node)), pf_->node_number(static_cast<std::size_t>(ch.node)));
+          break;
+        case MeasurementChannel::Kind::Current: {
+          const NetworkModel::Branch& br = model_.branches[static_cast<std::size_t>(ch.branch)];
+          const std::size_t m = br.terminals.size(), t = static_cast<std::size_t>(ch.terminal);
+          std::complex<double> i{};
+          for (std::size_t j = 0; j < m; ++j)
+            if (br.terminals[j] >= 0) i += br.y[t * m + j] * node_v(br.terminals[j]);
+          sums[c] += i;
+          break;
+        }
+        case MeasurementChannel::Kind::Power: {
+          std::complex<double> sum{};
+          for (std::size_t d = 0; d < ports_.size(); ++d)
+            for (std::size_t k = 0; k < ports_[d].phases.size(); ++k)
+              if (model_.device_nodes[d][static_cast<std::size_t>(ports_[d].phases[k])] == ch.node)
+                sum += std::complex<double>(ports_[d].p[k], ports_[d].q[k]);
+          sums[c] += sum;
+          break;
+        }
+      }
+    }
+  }
+
+  void node_voltages(std::vector<std::complex<double>>& v) const override {
+    const std::size_t n = pf_->num_nodes();
+    v.resize(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = node_v(static_cast<int>(i));
+  }
+
+  void linearize_at(const GridState& est, std::span<const double> x0, LinearGridModel& m, std::string& why) override {
+    const std::size_t nd = ports_.size();
+    if (est.node_v.size() != pf_->num_nodes()) {
+      m.valid = false;
+      why = "the estimate has " + std::to_string(est.node_v.size()) + " node voltages; the grid has " +
+            std::to_string(pf_->num_nodes()) + " nodes";
+      return;
+    }
+    if (!model_pf_) {
+      grid::PowerFlowOptions o = pf_->options();
+      o.taps = grid::TapMode::Fixed;
+      model_pf_ = std::make_unique<grid::PowerFlow>(net_, o);
+      for (const Port& p : ports_) {
+        std::string spec = p.spec;
+        model_pf_->add_port(spec, grid::Connection::Wye);
+      }
+      model_pf_->solve();  // builds the pattern; its solution is replaced below
+    }
+    // The taps as the true grid has them now (a tap position is something a site knows).
+    for (std::size_t t = 0; t < pf_->num_transformers(); ++t)
+      for (int w = 1; w <= 2; ++w)
+        if (model_pf_->tap(t, w) != pf_->tap(t, w)) model_pf_->set_tap(t, w, pf_->tap(t, w));
+    for (std::size_t d = 0; d < nd; ++d) model_pf_->set_port_power_total(ids_[d], x0[d], x0[nd + d]);
+    try {
+      model_pf_->set_state(est.node_v);
+    } catch (const std::exception& e) {
+      m.valid = false;
+      why = std::string("the estimated state: ") + e.what();
+      return;
+    }
+    fill_model(*model_pf_, m, why);
+    if (!m.valid) return;
+    // Anchor the GCP row at the power the estimated voltages imply (network side: the source's
+    // impedance is not part of what a site estimates).
+    const grid::Complex s0 = model_pf_->network_side_source_power_kva();
+    const std::size_t c = m.cols();
+    for (int r = 0; r < 2; ++r) {
+      double ax = 0;
+      for (std::size_t j = 0; j < c; ++j) ax += m.A_0[static_cast<std::size_t>(r) * c + j] * m.x0[j];
+      m.b_0[static_cast<std::size_t>(r)] = (r == 0 ? s0.real() : s0.imag()) - ax;
+    }
+  }
+
   PortVoltage device_voltage(std::size_t i) const override {
     const Port& port = ports_.at(i);
     const grid::PortVoltage v = pf_->port_voltage(port.id);
@@ -189,7 +275,109 @@ class AcGrid final : public GridBackend {
   }
 
  private:
+  std::complex<double> node_v(int id) const {
+    return pf_->voltage(pf_->node_bus(static_cast<std::size_t>(id)), pf_->node_number(static_cast<std::size_t>(id)));
+  }
+
+  void build_network_model(const Scenario& sc) {
+    const grid::AdmittanceModel a = grid::admittance_model(*pf_);
+    const std::size_t n = pf_->num_nodes();
+    std::vector<bool> injection(n, false);
+    for (std::size_t i = 0; i < n; ++i) injection[i] = a.has_load[i];
+    for (const auto& pn : a.port_nodes)
+      for (int id : pn)
+        if (id >= 0) injection[static_cast<std::size_t>(id)] = true;
+    for (int id : a.source_nodes)
+      if (id >= 0) injection[static_cast<std::size_t>(id)] = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t b = pf_->node_bus(i);
+      model_.nodes.push_back({pf_->bus_name(b), pf_->node_number(i), pf_->node_base_volts(i), !injection[i]});
+      node_of_[{b, pf_->node_number(i)}] = static_cast<int>(i);
+    }
+    for (const auto& e : a.y) model_.y.push_back({e.row, e.col, e.y});
+    for (const auto& b : a.branches)
+      model_.branches.push_back({b.name, b.from_bus, b.to_bus, b.terminals, b.n_from, b.from_nodes, b.to_nodes, b.y, b.rating_amps});
+    for (std::size_t k = 0; k < 3 && k < a.source_nodes.size(); ++k) model_.source_nodes[k] = a.source_nodes[k];
+    for (std::size_t d = 0; d < ports_.size(); ++d) {
+      std::array<int, 3> nodes{-1, -1, -1};
+      const auto& pn = a.port_nodes[ids_[d]];
+      for (std::size_t k = 0; k < ports_[d].phases.size() && k < pn.size(); ++k)
+        nodes[static_cast<std::size_t>(ports_[d].phases[k])] = pn[k];
+      model_.device_nodes.push_back(nodes);
+    }
+    (void)sc;
+  }
+
+  void resolve_channels(const Scenario& sc) {
+    const MeasurementSpec& ms = sc.measurements;
+    auto combined = [](const MeasurementSpec::Instrument& in) {
+      return std::sqrt(0.5 * (in.gain_std * in.gain_std + in.phase_std_rad * in.phase_std_rad) + in.noise_rel * in.noise_rel);
+    };
+    auto bus_of = [&](const std::string& bus, const std::string& key) {
+      const std::size_t b = pf_->find_bus(bus);
+      if (b == grid::Network::npos)
+        throw InputError(ms.where.file, ms.where.line, "measurements." + key + ": bus '" + bus + "' is not in grid " + sc.grid.file.string());
+      return b;
+    };
+    for (const std::string& bus : ms.pmu_buses) {
+      const std::size_t b = bus_of(bus, "pmu_buses");
+      const std::string bname = pf_->bus_name(b);
+      for (int nd : pf_->bus_nodes(b)) {
+        if (nd < 1 || nd > 3) continue;
+        MeasurementChannel ch;
+        ch.kind = MeasurementChannel::Kind::Voltage;
+        ch.name = "pmu." + bname + ".v." + static_cast<char>('a' + nd - 1);
+        ch.node = node_of_.at({b, nd});
+        ch.std_rel = combined(ms.voltage);
+        ch.std_abs = ms.voltage.noise_abs;
+        channels_.push_back(ch);
+      }
+      for (std::size_t bi = 0; bi < model_.branches.size(); ++bi) {
+        const NetworkModel::Branch& br = model_.branches[bi];
+        for (int end = 0; end < 2; ++end) {
+          if (grid::to_lower(end == 0 ? br.from_bus : br.to_bus) != grid::to_lower(bname)) continue;
+          const auto& nums = end == 0 ? br.from_numbers : br.to_numbers;
+          for (std::size_t c = 0; c < nums.size(); ++c) {
+            if (nums[c] < 1 || nums[c] > 3) continue;
+            MeasurementChannel ch;
+            ch.kind = MeasurementChannel::Kind::Current;
+            ch.name = "pmu." + bname + ".i." + br.name + "." + static_cast<char>('a' + nums[c] - 1);
+            ch.branch = static_cast<int>(bi);
+            ch.terminal = static_cast<int>(end == 0 ? c : br.n_from + c);
+            ch.std_rel = combined(ms.current);
+            ch.std_abs = ms.current.noise_abs;
+            channels_.push_back(ch);
+          }
+        }
+      }
+    }
+    for (const std::string& bus : ms.power_buses) {
+      const std::size_t b = bus_of(bus, "power_buses");
+      bool any = false;
+      for (int nd : pf_->bus_nodes(b)) {
+        if (nd < 1 || nd > 3) continue;
+        const int id = node_of_.at({b, nd});
+        bool device = false;
+        for (const auto& dn : model_.device_nodes)
+          for (int x : dn) device = device || x == id;
+        if (!device) continue;
+        any = true;
+        MeasurementChannel ch;
+        ch.kind = MeasurementChannel::Kind::Power;
+        ch.name = "meter." + pf_->bus_name(b) + ".s." + static_cast<char>('a' + nd - 1);
+        ch.node = id;
+        ch.std_rel = combined(ms.power);
+        ch.std_abs = ms.power.noise_abs;
+        channels_.push_back(ch);
+      }
+      if (!any)
+        throw InputError(ms.where.file, ms.where.line, "measurements.power_buses: bus '" + bus +
+                                                           "' has no device; expected buses where devices draw power");
+    }
+  }
+
   struct Port {
+    std::string spec;
     grid::PortId id = 0;
     std::vector<int> phases;  // 0 = a, 1 = b, 2 = c
     std::vector<double> p, q;
@@ -211,6 +399,10 @@ class AcGrid final : public GridBackend {
   std::vector<std::pair<std::size_t, int>> row_bus_;
   std::string name_;
   double s_max_kva_ = kInf;
+  NetworkModel model_;
+  std::map<std::pair<std::size_t, int>, int> node_of_;  // (bus, node number) -> node id
+  std::vector<MeasurementChannel> channels_;
+  std::unique_ptr<grid::PowerFlow> model_pf_;  // the controller's model, at the estimated state
 };
 
 }  // namespace

@@ -552,7 +552,7 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   r.check_keys(root, "the scenario",
                {"name", "description", "start", "days", "seed", "plugin_path", "data_path", "clock",
                 "grid", "traces", "devices", "forecasters", "planner", "estimator", "controller",
-                "actuation", "counterfactual", "output"});
+                "actuation", "measurements", "counterfactual", "output"});
   std::string def_name = file.stem().string();
   sc.name = r.string(root, "name", "scenario", &def_name);
   std::string empty;
@@ -840,6 +840,62 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     toml::table a;
     a.insert("latency_s", sc.actuation.latency_s);
     resolved.insert_or_assign("actuation", std::move(a));
+  }
+
+  // [measurements]: the site's instruments (PMUs, power meters) and their errors.
+  {
+    const toml::table* mt = &empty_table;
+    if (root.get("measurements")) mt = &r.table(root, "measurements", "the scenario");
+    static const std::vector<std::string> keys = {
+        "pmu_buses",        "power_buses",      "v_gain_std",    "v_phase_std_rad", "v_noise_rel",
+        "v_noise_abs_v",    "i_gain_std",       "i_phase_std_rad", "i_noise_rel",   "i_noise_abs_a",
+        "s_gain_std",       "s_noise_rel",      "s_noise_abs_kva"};
+    r.check_keys(*mt, "[measurements]", keys);
+    auto& m = sc.measurements;
+    m.where = r.where(*mt);
+    auto buses = [&](const std::string& key) {
+      std::vector<std::string> out;
+      const toml::node* n = mt->get(key);
+      if (n == nullptr) return out;
+      if (!n->is_array()) r.fail(*n, "measurements." + key + " is " + type_of(*n) + "; expected an array of bus names");
+      for (const toml::node& e : *n->as_array()) {
+        const std::string* v = r.as_text(e);
+        if (v == nullptr || v->empty()) r.fail(e, "measurements." + key + ": " + type_of(e) + " in the list; expected bus names (strings)");
+        if (std::find(out.begin(), out.end(), *v) != out.end()) r.fail(e, "measurements." + key + ": bus '" + *v + "' is listed twice");
+        out.push_back(*v);
+      }
+      return out;
+    };
+    m.pmu_buses = buses("pmu_buses");
+    m.power_buses = buses("power_buses");
+    // Defaults (docs/scenarios.md, "Measurements"): PMUs on class-0.1 voltage and class-0.2
+    // current transducers, revenue-class power meters.
+    auto num = [&](const char* key, double def, double max) { return r.number(*mt, key, "measurements", &def, 0.0, max); };
+    m.voltage = {num("v_gain_std", 0.0005, 0.1), num("v_phase_std_rad", 0.0005, 0.1), num("v_noise_rel", 0.0001, 0.1),
+                 num("v_noise_abs_v", 0.0, 1e4)};
+    m.current = {num("i_gain_std", 0.001, 0.1), num("i_phase_std_rad", 0.001, 0.1), num("i_noise_rel", 0.0005, 0.1),
+                 num("i_noise_abs_a", 0.05, 1e4)};
+    m.power = {num("s_gain_std", 0.0025, 0.1), 0.0, num("s_noise_rel", 0.001, 0.1), num("s_noise_abs_kva", 0.01, 1e4)};
+    if ((!m.pmu_buses.empty() || !m.power_buses.empty()) && sc.grid.model != "file")
+      r.fail(line_of(*mt), "[measurements] names buses but the grid is the copper plate; expected [grid] model = \"file\"");
+    toml::table out;
+    toml::array pa, wa;
+    for (const auto& b : m.pmu_buses) pa.push_back(b);
+    for (const auto& b : m.power_buses) wa.push_back(b);
+    out.insert("pmu_buses", std::move(pa));
+    out.insert("power_buses", std::move(wa));
+    out.insert("v_gain_std", m.voltage.gain_std);
+    out.insert("v_phase_std_rad", m.voltage.phase_std_rad);
+    out.insert("v_noise_rel", m.voltage.noise_rel);
+    out.insert("v_noise_abs_v", m.voltage.noise_abs);
+    out.insert("i_gain_std", m.current.gain_std);
+    out.insert("i_phase_std_rad", m.current.phase_std_rad);
+    out.insert("i_noise_rel", m.current.noise_rel);
+    out.insert("i_noise_abs_a", m.current.noise_abs);
+    out.insert("s_gain_std", m.power.gain_std);
+    out.insert("s_noise_rel", m.power.noise_rel);
+    out.insert("s_noise_abs_kva", m.power.noise_abs);
+    resolved.insert_or_assign("measurements", std::move(out));
   }
 
   // [counterfactual]: the no-control run beside the controlled one.

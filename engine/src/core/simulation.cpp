@@ -12,6 +12,7 @@
 
 #include "evgrid/engine/grid_backend.hpp"
 #include "evgrid/engine/observer.hpp"
+#include "evgrid/io/synthetic.hpp"
 #include "evgrid/io/timeseries.hpp"
 #include "evgrid/sdk.hpp"
 #include "actuation.hpp"
@@ -94,6 +95,12 @@ struct Simulation::Impl {
   GridSolveResult last_solve;
   std::vector<SessionRecord> sessions;       // collected at the end
   std::vector<bool> pending_apply;           // setpoints not yet delivered (actuation latency)
+  // [measurements]: per channel, the fixed gain and phase error (1 + g) e^{j phi}, the sum of
+  // the true values over the physics steps since the last reading, and the noise generator.
+  std::vector<std::complex<double>> instrument_error, channel_sum, channel_now;
+  int channel_samples = 0;
+  io::Rng noise_rng{0};
+  std::vector<double> x_status;              // device powers as reported (linearization point)
 
   // Observers: the run's own (metrics always; the files when outputs are on), then the caller's.
   bool outputs = false;
@@ -115,6 +122,8 @@ struct Simulation::Impl {
   void control_step();
   void physics(double t, double p_disp);
   void measure_linearization_error();
+  void draw_instrument_errors();
+  void read_instruments();
   double time_of(std::int64_t step) const { return sc.start_s + static_cast<double>(step) * sc.dt_ctrl_s; }
   void event(double t, const std::string& source, const std::string& kind, const std::string& detail);
   void loop(const std::function<void(double)>& progress);
@@ -163,18 +172,59 @@ void Simulation::Impl::setup() {
     columns.push_back(descs[i].name + ".q_kvar");
     for (const std::string& c : channels[i]) columns.push_back(descs[i].name + "." + c);
   }
+  if (sc.grid.model == "copper_plate") {
+    grid = make_copper_plate(devices.size());
+  } else {
+    grid = make_ac_grid(sc);
+  }
+  info.network = grid->network();
+  info.channels = grid->channels();
   planner = PluginHost::create<Planner>(sc.planner.library, sc.planner.params);
   planner->init(with_seed("planner"));
   estimator = PluginHost::create<Estimator>(sc.estimator.library, sc.estimator.params);
   estimator->init(with_seed("estimator"));
   controller = PluginHost::create<Controller>(sc.controller.library, sc.controller.params);
   controller->init(with_seed("controller"), descs);
+}
 
-  if (sc.grid.model == "copper_plate") {
-    grid = make_copper_plate(devices.size());
-  } else {
-    grid = make_ac_grid(sc);
+void Simulation::Impl::draw_instrument_errors() {
+  const auto ch = grid->channels();
+  io::Rng rng(instance_seed(sc.seed, "measurements"));
+  instrument_error.assign(ch.size(), std::complex<double>(1.0, 0.0));
+  for (std::size_t c = 0; c < ch.size(); ++c) {
+    const MeasurementSpec::Instrument& in = ch[c].kind == MeasurementChannel::Kind::Voltage   ? sc.measurements.voltage
+                                            : ch[c].kind == MeasurementChannel::Kind::Current ? sc.measurements.current
+                                                                                              : sc.measurements.power;
+    const double g = in.gain_std * rng.normal();
+    const double phi = in.phase_std_rad * rng.normal();
+    instrument_error[c] = std::polar(1.0 + g, phi);
   }
+  noise_rng = io::Rng(instance_seed(sc.seed, "measurement_noise"));
+  channel_sum.assign(ch.size(), {});
+  channel_samples = 0;
+}
+
+void Simulation::Impl::read_instruments() {
+  const auto ch = grid->channels();
+  meas.channels.resize(ch.size());
+  meas.channels_mean.resize(ch.size());
+  channel_now.assign(ch.size(), {});
+  grid->add_channel_values(channel_now);  // the last physics step's solution: the latest frame
+  for (std::size_t c = 0; c < ch.size(); ++c) {
+    const MeasurementSpec::Instrument& in = ch[c].kind == MeasurementChannel::Kind::Voltage   ? sc.measurements.voltage
+                                            : ch[c].kind == MeasurementChannel::Kind::Current ? sc.measurements.current
+                                                                                              : sc.measurements.power;
+    const std::complex<double> mean = channel_samples > 0 ? channel_sum[c] / static_cast<double>(channel_samples) : channel_now[c];
+    auto read = [&](std::complex<double> x) {
+      const double sd = in.noise_rel * std::abs(x) + in.noise_abs;
+      const double nr = noise_rng.normal(), ni = noise_rng.normal();
+      return x * instrument_error[c] + sd * std::complex<double>(nr, ni);
+    };
+    meas.channels[c] = read(channel_now[c]);
+    meas.channels_mean[c] = read(mean);
+  }
+  std::fill(channel_sum.begin(), channel_sum.end(), std::complex<double>{});
+  channel_samples = 0;
 }
 
 void Simulation::Impl::begin(bool write_outputs) {
@@ -202,6 +252,9 @@ void Simulation::Impl::begin(bool write_outputs) {
   for (std::size_t i = 0; i < n; ++i) voltages[i] = grid->device_voltage(i);
   meas.grid.gcp_p_kw = last_solve.gcp_p_kw;
   meas.grid.gcp_q_kvar = last_solve.gcp_q_kvar;
+  draw_instrument_errors();
+  grid->add_channel_values(channel_sum);
+  channel_samples = 1;
 
   ts_file.reset();
   events_file.reset();
@@ -259,6 +312,8 @@ void Simulation::Impl::control_step() {
   // 1. measurements
   meas.t_s = t;
   meas.grid.device_voltages = voltages;
+  grid->node_voltages(meas.grid.node_v);
+  read_instruments();
   for (std::size_t i = 0; i < devices.size(); ++i) meas.devices[i] = devices[i]->status(t);
 
   // 2. dispatch plan, at the day's first step (after the measurements: a planner may plan from
@@ -324,10 +379,28 @@ void Simulation::Impl::control_step() {
     forecasters[f]->forecast(req, fc[f]);
   }
 
-  // 5. linearized grid model at the operating point of the last solve
+  // 5. linearized grid model at the estimated operating point: the estimated node voltages and
+  // the device powers as the devices report them.
   lin.valid = false;
   std::string why;
-  grid->linearize(lin, why);
+  if (grid->network() != nullptr) {
+    if (estimate.node_v.empty()) {
+      throw RunError("estimator '" + sc.estimator.library->name() +
+                     "' returned no node voltages (GridState::node_v) on an AC grid; the engine linearizes the "
+                     "controller's grid model at the estimated state (docs/plugins.md, \"Estimators\")");
+    }
+    const std::size_t nd = devices.size();
+    x_status.assign(2 * nd, 0.0);
+    for (std::size_t i = 0; i < nd; ++i) {
+      for (const PointStatus& st : meas.devices[i]) {
+        x_status[i] += st.p_kw;
+        x_status[nd + i] += st.q_kvar;
+      }
+    }
+    grid->linearize_at(estimate, x_status, lin, why);
+  } else {
+    grid->linearize(lin, why);
+  }
   if (!lin.valid && !why.empty()) event(t, "grid", "linearization_failed", why);
   if (lin.valid) {
     // Line currents at the operating point (exact there) against their ampacity.
@@ -448,6 +521,8 @@ void Simulation::Impl::physics(double t, double p_disp) {
       throw RunError("grid solve failed at physics step " + std::to_string(phys_steps) + ": " + last_solve.message);
     }
     for (std::size_t i = 0; i < devices.size(); ++i) voltages[i] = grid->device_voltage(i);
+    grid->add_channel_values(channel_sum);
+    ++channel_samples;
     p_sum += last_solve.gcp_p_kw;
     q_sum += last_solve.gcp_q_kvar;
 

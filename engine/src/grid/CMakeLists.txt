@@ -9,6 +9,7 @@ add_library(evgrid_grid STATIC
   toml_grid.cpp
   load_network.cpp
   sensitivities.cpp
+  state_access.cpp
 )
 target_include_directories(evgrid_grid PUBLIC ${PROJECT_SOURCE_DIR}/engine/include)
 target_link_libraries(evgrid_grid PUBLIC Eigen3::Eigen PRIVATE evgrid::klu tomlplusplus::tomlplusplus)

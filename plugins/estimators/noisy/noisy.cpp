@@ -1,5 +1,6 @@
 // Estimator plugin `noisy`: the true state with Gaussian measurement noise of given standard
-// deviations on the GCP powers and the device-bus voltage magnitudes, seeded from the run's seed
+// deviations on the GCP powers and the voltage magnitudes (device buses, and every node of the
+// state the engine linearizes at), seeded from the run's seed
 // (the same scenario and seed give the same noise).
 #include <evgrid/io/synthetic.hpp>
 #include <evgrid/sdk.hpp>
@@ -28,6 +29,9 @@ class Noisy final : public evgrid::Estimator {
         if (std::isfinite(x)) x += v_std_ * rng_.normal();
       }
     }
+    // The full state (where the engine linearizes the grid model): every node's magnitude with
+    // the same error distribution, its angle kept.
+    for (auto& v : est.node_v) v *= 1.0 + v_std_ * rng_.normal();
   }
 
  private:

@@ -6,12 +6,15 @@
 // AC load flow stands behind it for scenarios that name one.
 #pragma once
 
+#include <complex>
 #include <cstddef>
+#include <span>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "evgrid/linear_grid_model.hpp"
+#include "evgrid/network_model.hpp"
 #include "evgrid/types.hpp"
 
 namespace evgrid {
@@ -53,6 +56,25 @@ class GridBackend {
   virtual void linearize(LinearGridModel& m, std::string& why) = 0;
   /// The AC voltage magnitudes of the model's voltage rows at the last solve, pu.
   virtual void row_voltages(const LinearGridModel& m, std::vector<double>& v_pu) const = 0;
+
+  // ---- state estimation (the AC grid; the copper plate has no network model) -----------------
+  /// The admittance model estimators get (RunInfo::network); null on the copper plate.
+  virtual const NetworkModel* network() const { return nullptr; }
+  /// The scenario's [measurements] channels resolved on the network (RunInfo::channels).
+  virtual std::span<const MeasurementChannel> channels() const { return {}; }
+  /// Adds each channel's true value at the last solve to sums[c] (V, A, kVA).
+  virtual void add_channel_values(std::span<std::complex<double>> sums) const { (void)sums; }
+  /// Every node voltage at the last solve, V (NetworkModel order); empty on the copper plate.
+  virtual void node_voltages(std::vector<std::complex<double>>& v) const { v.clear(); }
+  /// Fills the linearized model at an estimated operating point: the node voltages
+  /// est.node_v (V, NetworkModel order) and the device powers x0 (kW per device, then kvar per
+  /// device, as the devices report them). The model's GCP row is anchored at the GCP power the
+  /// estimated voltages imply. Leaves m.valid = false and says why when it cannot.
+  virtual void linearize_at(const GridState& est, std::span<const double> x0, LinearGridModel& m, std::string& why) {
+    (void)est;
+    (void)x0;
+    linearize(m, why);
+  }
 };
 
 /// The copper plate: p0 = sum of device powers, q0 = sum of device reactive powers, no losses.

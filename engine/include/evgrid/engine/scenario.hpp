@@ -67,6 +67,26 @@ struct ActuationSpec {
   double latency_s = 0.0;
 };
 
+/// [measurements]: the site's instruments (evgrid/network_model.hpp). Each channel's reading is
+/// the true value averaged over the control step, times (1 + gain error) and rotated by a phase
+/// error (both drawn once per run and channel from N(0, std^2), seeded by the scenario seed), plus
+/// complex Gaussian noise of standard deviation noise_rel * |value| + noise_abs per part.
+struct MeasurementSpec {
+  struct Instrument {
+    double gain_std = 0.0;       ///< ratio error, relative (0.001 = 0.1 %)
+    double phase_std_rad = 0.0;  ///< phase displacement, rad (Power: none)
+    double noise_rel = 0.0;      ///< random error per reading, relative
+    double noise_abs = 0.0;      ///< random error per reading, V / A / kVA
+  };
+  /// PMUs: the voltage phasor of each phase of the bus and the current phasor of each phase of
+  /// every branch end at the bus.
+  std::vector<std::string> pmu_buses;
+  /// Power meters: the power drawn by the devices at each phase of the bus that has a device.
+  std::vector<std::string> power_buses;
+  Instrument voltage, current, power;
+  SourceLocation where;          ///< the [measurements] table (for errors naming a bus)
+};
+
 struct OutputSpec {
   std::filesystem::path dir;             ///< run directory (relative to the working directory)
   bool timeseries = true;                ///< write timeseries.csv
@@ -103,6 +123,7 @@ struct Scenario {
   PluginRef estimator;
   PluginRef controller;
   ActuationSpec actuation;
+  MeasurementSpec measurements;
   CounterfactualSpec counterfactual;
   OutputSpec output;
   std::vector<std::filesystem::path> plugin_path;  ///< absolute: --plugin-path, then plugin_path

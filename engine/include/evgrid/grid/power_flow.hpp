@@ -215,6 +215,25 @@ class PowerFlow {
   Complex losses_kva() const;
   PowerFlowResults results() const;
 
+  // ---- the state as a vector, for state estimation and linearization -------------------------
+  /// Voltages of every unknown node (num_nodes() of them, node-id order: node_bus(),
+  /// node_number() and node_base_volts() describe node i), V, at the last solution.
+  std::vector<Complex> node_voltages() const;
+  std::size_t node_bus(std::size_t node) const;      ///< bus index of unknown node i
+  int node_number(std::size_t node) const;           ///< its node number (1..3 phases, 4+ other)
+  double node_base_volts(std::size_t node) const;    ///< its L-N base, V
+  /// Replaces the solution by the given node voltages (num_nodes() values, V; e.g. a state
+  /// estimate), so that compute_sensitivities() linearizes there and the accessors above report
+  /// them. The point need not satisfy the load flow: status() says converged, with the message
+  /// "state set by set_state()", and the next solve() starts from it. Throws
+  /// std::invalid_argument for a wrong size or a non-finite value.
+  void set_state(std::span<const Complex> v);
+  /// Power flowing from the source into the network at the source bus computed on the network
+  /// side (branches, shunts and injections at the source bus nodes), kW + j kvar, load
+  /// convention. Equal to p0_kw() + j q0_kvar() at a load-flow solution; after set_state() it is
+  /// the GCP power the given voltages imply.
+  Complex network_side_source_power_kva() const;
+
   /// Internal state (math model, Jacobian, factorization) for the sensitivity code of this
   /// library; not part of the stable API.
   detail::PowerFlowImpl& impl() { return *impl_; }
@@ -223,6 +242,30 @@ class PowerFlow {
  private:
   std::unique_ptr<detail::PowerFlowImpl> impl_;
 };
+
+/// The network as a state estimator sees it: the bus admittance matrix of the branches and
+/// shunt elements (lines, switches, transformers, capacitors, without the source's Thevenin
+/// impedance and without loads and ports), over the unknown nodes of `pf` (node-id order as
+/// PowerFlow::node_voltages()). With it, the current the source and the injections put into the
+/// network at node i is (Y V)_i.
+struct AdmittanceModel {
+  struct Entry { int row = 0, col = 0; Complex y; };   ///< S
+  std::vector<Entry> y;                                ///< sums of duplicates already taken
+  struct Branch {
+    std::string name;                  ///< as BranchFlow::name ("line.l1", "transformer.t1")
+    std::string from_bus, to_bus;
+    std::vector<int> terminals;        ///< node id per stamp conductor (-1 = ground)
+    std::size_t n_from = 0;            ///< the first n_from terminals are the from end
+    std::vector<int> from_nodes, to_nodes;  ///< bus node numbers of the two ends
+    std::vector<Complex> y;            ///< primitive admittance, terminals x terminals, row-major, S
+    double rating_amps = 0;
+  };
+  std::vector<Branch> branches;
+  std::vector<int> source_nodes;       ///< node ids of the source bus's phases a, b, c (-1 if absent)
+  std::vector<bool> has_load;          ///< per node: a Load of the network draws there
+  std::vector<std::vector<int>> port_nodes;  ///< per port: node id of each injection's a terminal
+};
+AdmittanceModel admittance_model(const PowerFlow& pf);
 
 /// Gives every bus with base_kv == 0 its base from net.voltage_bases_kv (the nearest legal base
 /// to the bus's no-load line-to-line voltage; the no-load voltage itself, rounded to 4
