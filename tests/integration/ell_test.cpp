@@ -84,12 +84,17 @@ TEST_P(EllScenario, RunsOnTheAcLoadFlowWithinTheDeviceLimitsAndBalancesEnergy) {
     const std::size_t c = ts.col(s);
     for (const auto& r : ts.rows) ASSERT_LE(r[c], 2.0) << s;  // both stations: at most 2 at once
   }
-  // Every plug column sums to its station's power.
+  // Every plug column sums to its station's power. In the first physics step of each control
+  // step the setpoints arrive after the actuation latency: the step is advanced in two parts,
+  // the station's power is their mean and the plug columns are the second part's (the channels'
+  // end-of-step contract), so there they may differ by the first part's share of a change.
   const std::size_t st = ts.col("evcs1.p_kw");
-  for (std::size_t i = 0; i < ts.rows.size(); i += 97) {
+  const std::size_t per_ctrl = static_cast<std::size_t>(sc.dt_ctrl_s / sc.dt_phys_s);
+  const double share = sc.actuation.latency_s / sc.dt_phys_s;
+  for (std::size_t i = 0; i < ts.rows.size(); ++i) {
     double sum = 0;
     for (const char* p : {"ccs1", "ccs2", "chademo", "t2_43", "t2_22"}) sum += ts.rows[i][ts.col(std::string("evcs1.") + p + ".p_kw")];
-    ASSERT_NEAR(sum, ts.rows[i][st], 1e-9);
+    ASSERT_NEAR(sum, ts.rows[i][st], i % per_ctrl == 0 ? share * 172.0 + 1e-9 : 1e-9) << "row " << i;
   }
   // sessions.csv has one row per session.
   std::ifstream sf(out / "sessions.csv");
@@ -170,6 +175,42 @@ TEST(EllInformation, RtMpcDecisionsChangeWithTheMeasurementNoiseOnly) {
   for (std::size_t i = 0; i < a.rows.size(); ++i) diff = std::max(diff, std::fabs(a.rows[i][c] - b.rows[i][c]));
   EXPECT_GT(diff, 1.0);
   fs::remove_all(base);
+}
+
+// State estimation on the ELL grid with the scenarios' PMU placement and the default instrument
+// errors: wls and kalman estimate every device bus's voltage within 0.001 pu (the accuracy
+// plugins/estimators/wls/README.md states; the ideal estimator's error is 0) and the GCP power
+// within 0.5 kW RMS, every control step of the day.
+TEST(EllEstimation, WlsAndKalmanEstimateTheEllVoltagesWithinTheirStatedAccuracy) {
+  const fs::path base = fs::temp_directory_path() / ("evgrid-test-wls-" + std::to_string(getpid()));
+  for (const char* plugin : {"wls", "kalman"}) {
+    const nlohmann::json m = run_scenario("ell-day1", base / plugin, nullptr,
+                                          {std::string("estimator.plugin=") + plugin, "output.lcm_log=false",
+                                           "counterfactual.enabled=false", "output.timeseries=false"});
+    ASSERT_EQ(m["status"], "finished") << plugin;
+    const auto& e = m["controller"]["estimation"];
+    EXPECT_LT(e["v_max_pu"].get<double>(), 1e-3) << plugin;
+    EXPECT_GT(e["v_max_pu"].get<double>(), 0.0) << plugin;  // the instruments' errors are there
+    EXPECT_LT(e["p0_rmse_kw"].get<double>(), 0.5) << plugin;
+    EXPECT_EQ(m["controller"]["grid"]["voltage_violations"].get<int>(), 0);
+  }
+  fs::remove_all(base);
+}
+
+// A channel set that leaves part of the grid unobservable is refused before the run, naming
+// nodes; a state estimator on the copper plate is refused.
+TEST(EllEstimation, AnUnobservableMeasurementSetIsRefusedNamingNodes) {
+  const fs::path out = fs::temp_directory_path() / ("evgrid-test-unobs-" + std::to_string(getpid()));
+  try {
+    run_scenario("ell-day1", out, nullptr, {"estimator.plugin=wls", "measurements.pmu_buses=[\"MV\", \"B04\"]"});
+    FAIL() << "expected the run to be refused";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("wls: the measurement channels do not make the grid observable"), std::string::npos) << what;
+    EXPECT_NE(what.find("measurements.pmu_buses"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  fs::remove_all(out);
 }
 
 }  // namespace

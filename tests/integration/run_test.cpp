@@ -129,7 +129,9 @@ std::string battery_scenario(const std::string& extra_controller, int days, cons
 
 TEST(Run, ActuationClipsToTheDeviceRatingsAndRecordsIt) {
   fs::path out = temp_dir("clip");
-  fs::path f = write_scenario("clip", battery_scenario("p_kw = 50\nq_kvar = 10\n", 1, EVGRID_TEST_PLUGIN_DIR));
+  // Setpoints at the decision instant (the default latency, 0.1 s, would move the first 0.1 s).
+  fs::path f = write_scenario("clip", battery_scenario("p_kw = 50\nq_kvar = 10\n", 1, EVGRID_TEST_PLUGIN_DIR) +
+                                          "[actuation]\nlatency_s = 0\n");
   evgrid::ScenarioOverrides o;
   o.output_dir = out;
   evgrid::Simulation sim(evgrid::load_scenario(f, o));

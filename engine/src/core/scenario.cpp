@@ -827,8 +827,10 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     const toml::table* act = &empty_table;
     if (root.get("actuation")) act = &r.table(root, "actuation", "the scenario");
     r.check_keys(*act, "[actuation]", {"latency_s"});
-    double zero = 0.0;
-    sc.actuation.latency_s = r.number(*act, "latency_s", "actuation", &zero, 0.0, 3600.0);
+    // Default: the seed paper's chain (state estimates < 80 ms after the PMU time tag, then the
+    // MPC's solve and one LAN hop to the device), rounded up (docs/scenarios.md, "Actuation").
+    double def_latency = 0.1;
+    sc.actuation.latency_s = r.number(*act, "latency_s", "actuation", &def_latency, 0.0, 3600.0);
     if (sc.actuation.latency_s >= sc.dt_ctrl_s) {
       const toml::node* n = act->get("latency_s");
       const std::string msg = "actuation.latency_s = " + fmt_num(sc.actuation.latency_s) +

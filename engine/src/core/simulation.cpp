@@ -657,8 +657,25 @@ RunInfo run_info_of(const Scenario& sc) {
   return r;
 }
 
+namespace {
+// An exception a plugin threw is an object of the plugin's library: its vtable and what() live
+// there, and a caller that catches it after the library is unloaded (the Scenario that held it
+// destroyed during unwinding) would crash. Everything leaving the Simulation is a copy made here.
+[[noreturn]] void throw_engine_copy(const std::exception& e) {
+  if (const auto* ie = dynamic_cast<const InputError*>(&e)) throw InputError(ie->file(), ie->line(), ie->message());
+  if (dynamic_cast<const PluginError*>(&e)) throw PluginError(e.what());
+  if (dynamic_cast<const RunError*>(&e)) throw RunError(e.what());
+  throw Error(e.what());
+}
+}  // namespace
+
 Simulation::Simulation(const Scenario& scenario) : impl_(std::make_unique<Impl>(scenario)) {
-  impl_->setup();
+  try {
+    impl_->setup();
+  } catch (const std::exception& e) {
+    impl_.reset();  // the plugin instances go; the libraries stay with `scenario`
+    throw_engine_copy(e);
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -723,7 +740,7 @@ RunSummary Simulation::run(const RunOptions& options) {
       for (RunObserver* o : m.observers) o->on_finish("failed", e.what());
     } catch (...) {
     }
-    if (dynamic_cast<const InputError*>(&e)) throw;
+    if (dynamic_cast<const InputError*>(&e)) throw_engine_copy(e);
     throw RunError(std::string("run failed at control step ") + std::to_string(m.k) + ": " + e.what());
   }
   write_metrics("finished", "");

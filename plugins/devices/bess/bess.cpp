@@ -34,9 +34,10 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
         p::number("eta_charge", "1", 0.95, 0.5, 1.0, "Charging efficiency (stored / drawn)."),
         p::number("eta_discharge", "1", 0.95, 0.5, 1.0, "Discharging efficiency (delivered / taken from store)."),
         p::number("ramp_kw_per_s", "kW/s", 0.0, 0.0, 1e6, "Active power ramp limit; 0 = none."),
-        p::number("response_time_s", "s", 0.0, 0.0, 60.0,
+        p::number("response_time_s", "s", 0.3, 0.0, 60.0,
                   "Time constant of the converter's first-order response to a new active-power setpoint "
-                  "(63 % after one time constant); 0 = it follows at once."),
+                  "(63 % after one time constant; the default delivers 95 % within 1 s, the full-delivery "
+                  "time of fast frequency-response services); 0 = it follows at once."),
     };
   }
 
@@ -103,12 +104,16 @@ class Bess final : public evgrid::DeviceWith<evgrid::IChannels> {
     double p = std::clamp(p_set_, -pmax_, pmax_);
     if (ramp_ > 0) p = std::clamp(p, p_ - ramp_ * dt, p_ + ramp_ * dt);
     double p_end = p;
+    const double target = p;
     if (tau_ > 0) {
       // First-order response from the converter's output at the step's start towards p: the
       // step's mean and its end value (exact for a constant target over the step).
       const double decay = std::exp(-dt / tau_);
       p_end = p + (p_out_ - p) * decay;
       p = p + (p_out_ - p) * (tau_ / dt) * (1.0 - decay);
+      // Settled: below a microwatt from the target the converter is at it (no endless decay
+      // towards zero through subnormal numbers).
+      if (std::fabs(p_end - target) < 1e-9) p_end = target;
     }
     const double p_unlimited = p;
     // Converter circle: keep p, limit q.

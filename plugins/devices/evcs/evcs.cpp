@@ -32,6 +32,7 @@ struct Plug {
   double p_max_kw = 0;   // rating
   int ev = -1;           // index into evs_ of the connected EV
   double p_kw = 0;       // power over the last physics step
+  double p_prev_kw = 0;  // power over the step before (dc_ramp_kw_per_s)
   int phase = 0;         // single-phase EVs load this phase (plug index mod 3)
 };
 
@@ -76,9 +77,12 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
         p::number("min_current_a", "A", 6.0, 0.0, 80.0, "AC: lowest current; below it the plug pauses (IEC 61851: 6 A)."),
         p::number("max_current_a", "A", 32.0, 1.0, 80.0, "AC: highest pilot current."),
         p::number("current_step_a", "A", 1.0, 0.01, 10.0, "AC: current resolution of the pilot signal."),
-        p::number("ac_response_delay_s", "s", 0.0, 0.0, 30.0,
+        p::number("ac_response_delay_s", "s", 5.0, 0.0, 30.0,
                   "AC: time from a new pilot current to the EV following it (IEC 61851-1 gives the EV up to "
-                  "5 s); 0 = at once."),
+                  "5 s: the default); 0 = at once."),
+        p::number("dc_ramp_kw_per_s", "kW/s", 0.0, 0.0, 1e4,
+                  "DC: largest change of a plug's power per second (the charger's power modules and the EV's "
+                  "current request loop); 0 = none."),
     };
   }
 
@@ -107,6 +111,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
     i_max_ = ps.number("max_current_a");
     i_step_ = ps.number("current_step_a");
     ac_delay_ = ps.number("ac_response_delay_s");
+    dc_ramp_ = ps.number("dc_ramp_kw_per_s");
     if (i_min_ > i_max_) ps.fail("min_current_a", "must not exceed max_current_a");
   }
 
@@ -249,9 +254,15 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
       // step's power is their time-weighted mean.
       const double d1 = std::max(0.0, pending_at_ - t);
       evgrid::PhasePower a{}, b{};
-      if (d1 > 0) a = segment(t, d1);
+      std::vector<double> first(plugs_.size(), 0.0);
+      if (d1 > 0) {
+        a = segment(t, d1);
+        for (std::size_t i = 0; i < plugs_.size(); ++i) first[i] = plugs_[i].p_kw;
+      }
       commit_pending();
       b = segment(t + d1, dt - d1);
+      // Each plug's power over the step is the mean of its two segments, like the station's.
+      for (std::size_t i = 0; i < plugs_.size(); ++i) plugs_[i].p_kw = (first[i] * d1 + plugs_[i].p_kw * (dt - d1)) / dt;
       return evgrid::time_weighted_mean(a, d1, b, dt - d1);
     }
     (void)v;
@@ -277,7 +288,10 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return evs_[static_cast<std::size_t>(plugs_[a].ev)].s.arrival_s < evs_[static_cast<std::size_t>(plugs_[b].ev)].s.arrival_s;
     });
-    for (Plug& p : plugs_) p.p_kw = 0;
+    for (Plug& p : plugs_) {
+      p.p_prev_kw = p.p_kw;
+      p.p_kw = 0;
+    }
     for (std::size_t i : order) {
       Plug& p = plugs_[i];
       Ev& ev = evs_[static_cast<std::size_t>(p.ev)];
@@ -285,6 +299,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
       const double accept = accept_kw(p, ev);
       double want = (i < set_.size() && !std::isnan(set_[i].p_kw)) ? set_[i].p_kw : accept;
       want = std::clamp(want, 0.0, std::min(left, p.p_max_kw));
+      if (!p.ac && dc_ramp_ > 0) want = std::clamp(want, p.p_prev_kw - dc_ramp_ * dt, p.p_prev_kw + dc_ramp_ * dt);
       double cmd = quantize(p, ev, want);
       double pw = std::min(cmd, accept);  // the EV takes at most what its battery accepts
       // Do not overshoot SoC 1 within the step.
@@ -412,6 +427,7 @@ class Evcs final : public evgrid::DeviceWith<evgrid::IChannels, evgrid::ISession
   bool has_pending_ = false;
   double pending_at_ = evgrid::kNaN;       // when the pending command takes effect (UTC s)
   double ac_delay_ = 0.0;
+  double dc_ramp_ = 0.0;
   std::array<bool, 3> conn_{true, true, true};
   double station_max_ = 0, taper_ = 0.8, eta_ = 0.95, v_ = 230, i_min_ = 6, i_max_ = 32, i_step_ = 1;
   int max_active_ = 0;

@@ -11,10 +11,13 @@ using evgrid::test::make_device;
 
 namespace {
 
-const std::string kBess = "capacity_kwh = 300\ns_max_kva = 150\n";
+const std::string kBessBase = "capacity_kwh = 300\ns_max_kva = 150\n";
+// The converter following at once (the default response_time_s is 0.3 s), for the tests of
+// everything else.
+const std::string kBess = kBessBase + "response_time_s = 0\n";
 
 TEST(Bess, FirstOrderResponseIsTheExactMeanAndIndependentOfThePhysicsStep) {
-  const std::string lag = kBess + "eta_charge = 1\neta_discharge = 1\nresponse_time_s = 2\n";
+  const std::string lag = kBessBase + "eta_charge = 1\neta_discharge = 1\nresponse_time_s = 2\n";
   auto a = make_device("bess", lag), b = make_device("bess", lag), none = make_device("bess", kBess);
   for (auto* d : {&a, &b, &none}) d->set({{100.0, kNaN}});
   // One 5-s step from 0 kW towards 100 kW: mean = 100 (1 - tau/dt (1 - e^{-dt/tau})).
@@ -25,6 +28,10 @@ TEST(Bess, FirstOrderResponseIsTheExactMeanAndIndependentOfThePhysicsStep) {
   EXPECT_NEAR(e, 5.0 * 100.0 * (1.0 - 0.4 * (1.0 - std::exp(-2.5))), 1e-9);
   EXPECT_NEAR(a.step(60.0).p_total_kw(), 100.0, 100.0 * 2.0 / 60.0);
   EXPECT_DOUBLE_EQ(none.step(5.0).p_total_kw(), 100.0);  // response_time_s = 0: at once
+  // The default: 0.3 s (95 % within 1 s).
+  auto def = make_device("bess", kBessBase + "eta_charge = 1\neta_discharge = 1\n");
+  def.set({{100.0, kNaN}});
+  EXPECT_NEAR(def.step(5.0).p_total_kw(), 100.0 * (1.0 - 0.06 * (1.0 - std::exp(-5.0 / 0.3))), 1e-9);
 }
 
 TEST(Bess, EnergyIsConservedWithTheEfficiencies) {
@@ -100,7 +107,7 @@ TEST(Bess, InconsistentParametersNameTheKey) {
     make_device("bess", kBess + "soc_min = 0.9\nsoc_max = 0.2\n");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("test.toml:3: test.toml (plugin bess): soc_min: must be below soc_max"),
+    EXPECT_NE(std::string(e.what()).find("test.toml:4: test.toml (plugin bess): soc_min: must be below soc_max"),
               std::string::npos) << e.what();
   }
 }

@@ -47,7 +47,7 @@ TEST(Evcs, AnAcEvFollowsANewPilotCurrentAfterItsResponseDelay) {
   capability<IChannels>(*d.dev)->channel_values(ch);
   EXPECT_NEAR(ch[8], low, 1e-12);  // t2.p_set_kw: the command it follows
   // Without a delay it follows at once; DC plugs always do.
-  auto g = make_device("evcs", station(f));
+  auto g = make_device("evcs", station(f, "ac_response_delay_s = 0\n"));
   g.step(5);
   g.set({Setpoint{}, Setpoint{}, Setpoint{low, kNaN}});
   EXPECT_NEAR(g.step(5).p_total_kw(), low, 1e-9);
@@ -85,7 +85,7 @@ TEST(Evcs, EnergyDrawnEqualsStoredEnergyOverEfficiency) {
 TEST(Evcs, AcPlugsAreCommandedInWholeAmperesFrom6To32) {
   auto f = sessions({"a,dev,t2," + at(0) + "," + at(6) + ",60,0.2,0.9,22,3",
                      "b,dev,ccs1," + at(0) + "," + at(6) + ",60,0.2,0.9,50,3"});
-  auto d = make_device("evcs", station(f));
+  auto d = make_device("evcs", station(f, "ac_response_delay_s = 0\n"));
   // 3 phases x 230 V = 0.69 kW per ampere.
   d.set({{}, {}, {5.0, kNaN}});
   d.dev->status(d.t);
@@ -197,6 +197,28 @@ TEST(Evcs, DeslSessionsAreImported) {
     EXPECT_TRUE(s.plug == "CCS1" || s.plug == "CCS2" || !s.note.empty()) << s.session_id;
     EXPECT_GE(s.departure_s, kStart);
   }
+}
+
+TEST(Evcs, DefaultAcDelayIsTheStandardsFiveSecondsAndDcPlugsRampWhenAsked) {
+  auto f = sessions({"a,dev,t2," + at(0) + "," + at(6) + ",60,0.2,0.9,22,3",
+                     "b,dev,ccs1," + at(0) + "," + at(6) + ",60,0.2,0.9,150,3"});
+  // Default: an AC EV keeps its old current for the whole first 5-s step after a new pilot.
+  auto d = make_device("evcs", station(f));
+  const double full = d.step(5).p_total_kw();
+  const double low = 3 * 230.0 * 10.0 / 1000.0;
+  d.set({Setpoint{}, Setpoint{}, Setpoint{low, kNaN}});
+  const double next = d.step(5).p_total_kw();
+  const double after = d.step(5).p_total_kw();
+  EXPECT_GT(next - after, 0.9 * (22.0 - low) * 0.9) << next << " then " << after;
+  // DC ramp: 10 kW/s takes 0 -> 100 kW in 10 s, and back down as fast.
+  auto r = make_device("evcs", station(f, "dc_ramp_kw_per_s = 10\nac_response_delay_s = 0\n"));
+  r.set({Setpoint{100.0, kNaN}, Setpoint{}, Setpoint{0.0, kNaN}});
+  EXPECT_NEAR(r.step(5).p_total_kw(), 50.0, 1e-9);
+  EXPECT_NEAR(r.step(5).p_total_kw(), 100.0, 1e-9);
+  EXPECT_NEAR(r.step(5).p_total_kw(), 100.0, 1e-9);
+  r.set({Setpoint{0.0, kNaN}, Setpoint{}, Setpoint{0.0, kNaN}});
+  EXPECT_NEAR(r.step(5).p_total_kw(), 50.0, 1e-9);
+  EXPECT_NEAR(r.step(5).p_total_kw(), 0.0, 1e-9);
 }
 
 }  // namespace

@@ -63,8 +63,8 @@ struct GridSpec {
 /// [actuation]: how setpoints reach the devices.
 struct ActuationSpec {
   /// Communication latency from the controller's decision (the start of the control step) to
-  /// the devices with a controllable point, s; in [0, control step).
-  double latency_s = 0.0;
+  /// the devices with a controllable point, s; in [0, control step). Default 0.1 s.
+  double latency_s = 0.1;
 };
 
 /// [measurements]: the site's instruments (evgrid/network_model.hpp). Each channel's reading is
