@@ -80,6 +80,13 @@ TEST(Scenario, DefaultScenarioIsValidAndResolved) {
   EXPECT_EQ(sc.devices[0].ref.params.number("scale"), 1.0);
   EXPECT_FALSE(sc.devices[0].ref.params.given("scale"));
   EXPECT_NE(sc.resolved_toml.find("zip_p = [ 0.0, 0.0, 1.0 ]"), std::string::npos) << sc.resolved_toml;
+  // The realistic defaults (docs/scenarios.md, "Actuation", "Measurements"): 0.1 s from decision
+  // to device; no instruments unless declared.
+  EXPECT_DOUBLE_EQ(sc.actuation.latency_s, 0.1);
+  EXPECT_NE(sc.resolved_toml.find("latency_s = 0.1"), std::string::npos) << sc.resolved_toml;
+  EXPECT_TRUE(sc.measurements.pmu_buses.empty());
+  EXPECT_DOUBLE_EQ(sc.measurements.voltage.gain_std, 0.0005);
+  EXPECT_DOUBLE_EQ(sc.measurements.current.gain_std, 0.001);
 }
 
 }  // namespace

@@ -14,6 +14,15 @@ cases=(
   "day2      2023-05-20T00:00:00+02:00 1 rainy                      1.0 0.5"
   "multiday  2023-05-18T00:00:00+02:00 4 cloudy,sunny,rainy,cloudy  2.0 0.7"
 )
+# The offices' history (six weeks before the simulated days) and the load models fitted to it:
+# the day-ahead load forecasts come from these models, not from the generator of the days.
+"$EVGRID" synth load --start 2023-04-03T00:00:00+02:00 --days 42 --peak-kw 20 --seed 99 -o office_a_history.csv
+"$EVGRID" synth load --start 2023-04-03T00:00:00+02:00 --days 42 --peak-kw 5 --seed 98 -o office_b_history.csv
+for o in office_a office_b; do
+  "$EVGRID" calibrate load --data "${o}_history.csv" --holdout-days 7 --report "${o}_load_model_report.json" \
+      -o "${o}_load_model.toml"
+done
+
 seed=1
 for c in "${cases[@]}"; do
   read -r name start days types wk we <<< "$c"
@@ -28,12 +37,22 @@ for c in "${cases[@]}"; do
       --weekday-scale "$wk" --weekend-scale "$we" --seed "$((seed + 3))" -o "$name/evcs1_sessions.csv"
   "$EVGRID" synth sessions --start "$start" --days "$days" --commuters --station evcs2 --per-weekday 3 \
       --seed "$((seed + 4))" -o "$name/evcs2_sessions.csv"
-  # Day-ahead forecast versions: weather of the same day type with another seed (a forecast is
-  # one plausible day, not the day that happens), office load without its variation; the EV
-  # forecast is resampled inside the forecast runs (forecast.toml).
-  "$EVGRID" synth weather --start "$start" --days "$days" --day-types "${dt[@]}" --seed "$((seed + 100))" -o "$name/weather_forecast.csv"
-  "$EVGRID" synth load --start "$start" --days "$days" --peak-kw 20 --noise-fraction 0 -o "$name/office_a_forecast.csv"
-  "$EVGRID" synth load --start "$start" --days "$days" --peak-kw 5 --noise-fraction 0 -o "$name/office_b_forecast.csv"
+  # Day-ahead forecasts, as an operator has them the day before: the weather from the NWP-like
+  # forecast process (hourly, smoothed, a daily bias and AR(1) errors; it never sees the day
+  # type), the office loads from the models fitted on their history; the EV forecast is
+  # resampled from the station's recorded sessions inside the forecast runs (forecast.toml).
+  "$EVGRID" forecast weather --from "$name/weather.csv" --seed "$((seed + 100))" -o "$name/weather_forecast.csv"
+  "$EVGRID" forecast load --model office_a_load_model.toml --start "$start" --days "$days" -o "$name/office_a_forecast.csv"
+  "$EVGRID" forecast load --model office_b_load_model.toml --start "$start" --days "$days" -o "$name/office_b_forecast.csv"
+  # Their errors against what happens (traces/ell/README.md quotes them).
+  {
+    echo "# forecast errors of $name (evgrid forecast error): GHI hourly daytime, loads 5-minute"
+    echo "weather.ghi: $("$EVGRID" forecast error --truth "$name/weather.csv" --forecast "$name/weather_forecast.csv" --column ghi_wm2 --daytime)"
+    echo "weather.temp: $("$EVGRID" forecast error --truth "$name/weather.csv" --forecast "$name/weather_forecast.csv" --column temp_air_c)"
+    for o in office_a office_b; do
+      echo "$o.p: $("$EVGRID" forecast error --truth "$name/$o.csv" --forecast "$name/${o}_forecast.csv" --column p_kw --period-s 300)"
+    done
+  } > "$name/forecast_errors.txt"
   # The plan: forecast prosumption per 5-minute period, the mean of 100 forecast runs whose EV
   # sessions are resampled with different seeds, plus the robust BESS offset (docs/planning.md):
   # the batteries' SoC stays in its window for the widest quantile envelope of the members that

@@ -7,6 +7,7 @@
 
 #include "evgrid/engine/grid_backend.hpp"
 #include "evgrid/engine/scenario.hpp"
+#include "evgrid/grid/estimation_model.hpp"
 #include "evgrid/grid/load_network.hpp"
 #include "evgrid/grid/power_flow.hpp"
 #include "evgrid/grid/sensitivities.hpp"
@@ -279,101 +280,36 @@ class AcGrid final : public GridBackend {
     return pf_->voltage(pf_->node_bus(static_cast<std::size_t>(id)), pf_->node_number(static_cast<std::size_t>(id)));
   }
 
-  void build_network_model(const Scenario& sc) {
-    const grid::AdmittanceModel a = grid::admittance_model(*pf_);
-    const std::size_t n = pf_->num_nodes();
-    std::vector<bool> injection(n, false);
-    for (std::size_t i = 0; i < n; ++i) injection[i] = a.has_load[i];
-    for (const auto& pn : a.port_nodes)
-      for (int id : pn)
-        if (id >= 0) injection[static_cast<std::size_t>(id)] = true;
-    for (int id : a.source_nodes)
-      if (id >= 0) injection[static_cast<std::size_t>(id)] = true;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t b = pf_->node_bus(i);
-      model_.nodes.push_back({pf_->bus_name(b), pf_->node_number(i), pf_->node_base_volts(i), !injection[i]});
-      node_of_[{b, pf_->node_number(i)}] = static_cast<int>(i);
-    }
-    for (const auto& e : a.y) model_.y.push_back({e.row, e.col, e.y});
-    for (const auto& b : a.branches)
-      model_.branches.push_back({b.name, b.from_bus, b.to_bus, b.terminals, b.n_from, b.from_nodes, b.to_nodes, b.y, b.rating_amps});
-    for (std::size_t k = 0; k < 3 && k < a.source_nodes.size(); ++k) model_.source_nodes[k] = a.source_nodes[k];
-    for (std::size_t d = 0; d < ports_.size(); ++d) {
-      std::array<int, 3> nodes{-1, -1, -1};
-      const auto& pn = a.port_nodes[ids_[d]];
-      for (std::size_t k = 0; k < ports_[d].phases.size() && k < pn.size(); ++k)
-        nodes[static_cast<std::size_t>(ports_[d].phases[k])] = pn[k];
-      model_.device_nodes.push_back(nodes);
-    }
-    (void)sc;
+  void build_network_model(const Scenario&) {
+    std::vector<std::vector<int>> phases;
+    for (const Port& p : ports_) phases.push_back(p.phases);
+    model_ = grid::build_network_model(*pf_, ids_, phases);
   }
 
   void resolve_channels(const Scenario& sc) {
     const MeasurementSpec& ms = sc.measurements;
-    auto combined = [](const MeasurementSpec::Instrument& in) {
-      return std::sqrt(0.5 * (in.gain_std * in.gain_std + in.phase_std_rad * in.phase_std_rad) + in.noise_rel * in.noise_rel);
+    auto accuracy = [](const MeasurementSpec::Instrument& in) {
+      // Per real and imaginary part: the gain and phase errors split over the two parts, plus
+      // the random noise.
+      return grid::ChannelAccuracy{
+          std::sqrt(0.5 * (in.gain_std * in.gain_std + in.phase_std_rad * in.phase_std_rad) + in.noise_rel * in.noise_rel),
+          in.noise_abs};
     };
-    auto bus_of = [&](const std::string& bus, const std::string& key) {
-      const std::size_t b = pf_->find_bus(bus);
-      if (b == grid::Network::npos)
-        throw InputError(ms.where.file, ms.where.line, "measurements." + key + ": bus '" + bus + "' is not in grid " + sc.grid.file.string());
-      return b;
+    auto add = [&](const std::string& key, const std::string& bus, auto&& make) {
+      try {
+        auto c = make(bus);
+        channels_.insert(channels_.end(), c.begin(), c.end());
+      } catch (const Error& e) {
+        throw InputError(ms.where.file, ms.where.line, "measurements." + key + ": " + e.what() +
+                                                           (std::string(e.what()).find("not in the grid") != std::string::npos
+                                                                ? " " + sc.grid.file.string()
+                                                                : ""));
+      }
     };
-    for (const std::string& bus : ms.pmu_buses) {
-      const std::size_t b = bus_of(bus, "pmu_buses");
-      const std::string bname = pf_->bus_name(b);
-      for (int nd : pf_->bus_nodes(b)) {
-        if (nd < 1 || nd > 3) continue;
-        MeasurementChannel ch;
-        ch.kind = MeasurementChannel::Kind::Voltage;
-        ch.name = "pmu." + bname + ".v." + static_cast<char>('a' + nd - 1);
-        ch.node = node_of_.at({b, nd});
-        ch.std_rel = combined(ms.voltage);
-        ch.std_abs = ms.voltage.noise_abs;
-        channels_.push_back(ch);
-      }
-      for (std::size_t bi = 0; bi < model_.branches.size(); ++bi) {
-        const NetworkModel::Branch& br = model_.branches[bi];
-        for (int end = 0; end < 2; ++end) {
-          if (grid::to_lower(end == 0 ? br.from_bus : br.to_bus) != grid::to_lower(bname)) continue;
-          const auto& nums = end == 0 ? br.from_numbers : br.to_numbers;
-          for (std::size_t c = 0; c < nums.size(); ++c) {
-            if (nums[c] < 1 || nums[c] > 3) continue;
-            MeasurementChannel ch;
-            ch.kind = MeasurementChannel::Kind::Current;
-            ch.name = "pmu." + bname + ".i." + br.name + "." + static_cast<char>('a' + nums[c] - 1);
-            ch.branch = static_cast<int>(bi);
-            ch.terminal = static_cast<int>(end == 0 ? c : br.n_from + c);
-            ch.std_rel = combined(ms.current);
-            ch.std_abs = ms.current.noise_abs;
-            channels_.push_back(ch);
-          }
-        }
-      }
-    }
-    for (const std::string& bus : ms.power_buses) {
-      const std::size_t b = bus_of(bus, "power_buses");
-      bool any = false;
-      for (int nd : pf_->bus_nodes(b)) {
-        if (nd < 1 || nd > 3) continue;
-        const int id = node_of_.at({b, nd});
-        bool device = false;
-        for (const auto& dn : model_.device_nodes)
-          for (int x : dn) device = device || x == id;
-        if (!device) continue;
-        any = true;
-        MeasurementChannel ch;
-        ch.kind = MeasurementChannel::Kind::Power;
-        ch.name = "meter." + pf_->bus_name(b) + ".s." + static_cast<char>('a' + nd - 1);
-        ch.node = id;
-        ch.std_rel = combined(ms.power);
-        ch.std_abs = ms.power.noise_abs;
-        channels_.push_back(ch);
-      }
-      if (!any)
-        throw InputError(ms.where.file, ms.where.line, "measurements.power_buses: bus '" + bus +
-                                                           "' has no device; expected buses where devices draw power");
-    }
+    for (const std::string& bus : ms.pmu_buses)
+      add("pmu_buses", bus, [&](const std::string& b) { return grid::pmu_channels(model_, b, accuracy(ms.voltage), accuracy(ms.current)); });
+    for (const std::string& bus : ms.power_buses)
+      add("power_buses", bus, [&](const std::string& b) { return grid::meter_channels(model_, b, accuracy(ms.power)); });
   }
 
   struct Port {
@@ -400,7 +336,6 @@ class AcGrid final : public GridBackend {
   std::string name_;
   double s_max_kva_ = kInf;
   NetworkModel model_;
-  std::map<std::pair<std::size_t, int>, int> node_of_;  // (bus, node number) -> node id
   std::vector<MeasurementChannel> channels_;
   std::unique_ptr<grid::PowerFlow> model_pf_;  // the controller's model, at the estimated state
 };

@@ -292,6 +292,7 @@ void Simulation::Impl::begin(bool write_outputs) {
   rs.scenario = &sc;
   rs.devices = descs;
   rs.columns = columns;
+  rs.channels = grid->channels();
   for (RunObserver* o : observers) o->on_start(rs);
 }
 

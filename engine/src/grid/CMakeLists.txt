@@ -10,6 +10,7 @@ add_library(evgrid_grid STATIC
   load_network.cpp
   sensitivities.cpp
   state_access.cpp
+  estimation_model.cpp
 )
 target_include_directories(evgrid_grid PUBLIC ${PROJECT_SOURCE_DIR}/engine/include)
 target_link_libraries(evgrid_grid PUBLIC Eigen3::Eigen PRIVATE evgrid::klu tomlplusplus::tomlplusplus)

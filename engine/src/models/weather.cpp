@@ -9,6 +9,7 @@
 
 #include "evgrid/errors.hpp"
 #include "evgrid/io/time.hpp"
+#include "evgrid/io/timeseries.hpp"
 #include "evgrid/models/solar.hpp"
 
 namespace evgrid::models {
@@ -209,6 +210,111 @@ void write_weather_csv(const std::filesystem::path& path, const WeatherSeries& s
     f << io::format_iso8601(s.time(i), utc_offset_min) << b;
   }
   if (!f.flush()) throw Error(path.string() + ": write failed for the weather trace");
+}
+
+WeatherSeries day_ahead_forecast(const WeatherSeries& r, const DayAheadWeatherConfig& c) {
+  check(c.smoothing_h >= 1 && c.smoothing_h <= 24, "smoothing_h", c.smoothing_h, "a value in [1, 24]");
+  check(c.kc_bias_std >= 0 && c.kc_bias_std <= 1, "kc_bias_std", c.kc_bias_std, "a value in [0, 1]");
+  check(c.kc_noise_std >= 0 && c.kc_noise_std <= 1, "kc_noise_std", c.kc_noise_std, "a value in [0, 1]");
+  check(c.kc_noise_tau_h > 0 && c.kc_noise_tau_h <= 48, "kc_noise_tau_h", c.kc_noise_tau_h, "a value in (0, 48]");
+  check(c.t_bias_std_k >= 0 && c.t_bias_std_k <= 10, "t_bias_std_k", c.t_bias_std_k, "a value in [0, 10]");
+  check(c.t_noise_std_k >= 0 && c.t_noise_std_k <= 10, "t_noise_std_k", c.t_noise_std_k, "a value in [0, 10]");
+  check(c.step_s > 0 && c.step_s <= 3600, "step_s", c.step_s, "a value in (0, 3600]");
+  const double span = r.size() > 1 ? r.time(r.size() - 1) - r.start_s : 0.0;
+  if (span < 3600.0 || r.ghi_clear_wm2.size() != r.size() || r.kc.size() != r.size() || r.temp_air_c.size() != r.size())
+    throw Error("day-ahead weather forecast: the realisation must span at least an hour with ghi, clear-sky ghi, kc and temperature");
+  // Hourly means of the realisation: kc as sum GHI / sum clear-sky GHI (1 where the sun is down),
+  // temperature as the plain mean.
+  const auto hours = static_cast<std::size_t>(std::ceil(span / 3600.0 - 1e-9));
+  std::vector<double> g(hours, 0.0), gc(hours, 0.0), ts(hours, 0.0), kc(hours, 1.0), t(hours, 0.0);
+  std::vector<int> n(hours, 0);
+  for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+    const auto h = std::min(hours - 1, static_cast<std::size_t>((r.time(i) - r.start_s) / 3600.0));
+    g[h] += r.ghi_wm2[i];
+    gc[h] += r.ghi_clear_wm2[i];
+    ts[h] += r.temp_air_c[i];
+    ++n[h];
+  }
+  for (std::size_t h = 0; h < hours; ++h) {
+    kc[h] = gc[h] > 1e-6 * n[h] ? g[h] / gc[h] : 1.0;
+    t[h] = n[h] > 0 ? ts[h] / n[h] : (h > 0 ? t[h - 1] : 0.0);
+  }
+  // Centred moving average over smoothing_h hours (kc weighted by the clear-sky energy).
+  const int half = static_cast<int>(std::floor(c.smoothing_h / 2.0));
+  std::vector<double> kcs(hours, 1.0);
+  for (std::size_t h = 0; h < hours; ++h) {
+    double num = 0, den = 0;
+    for (int k = -half; k <= half; ++k) {
+      const long j = static_cast<long>(h) + k;
+      if (j < 0 || j >= static_cast<long>(hours)) continue;
+      num += g[static_cast<std::size_t>(j)];
+      den += gc[static_cast<std::size_t>(j)];
+    }
+    kcs[h] = den > 1e-6 ? num / den : 1.0;
+  }
+  // Errors: a bias per day and AR(1) noise over the hours.
+  Rng rng(c.seed);
+  Ar1 ek(c.kc_noise_std, c.kc_noise_tau_h * 3600.0, 3600.0), et(c.t_noise_std_k, c.kc_noise_tau_h * 3600.0, 3600.0);
+  ek.x = c.kc_noise_std * rng.normal();
+  et.x = c.t_noise_std_k * rng.normal();
+  std::vector<double> kf(hours), tf(hours);
+  double bk = 0, bt = 0;
+  for (std::size_t h = 0; h < hours; ++h) {
+    if (h % 24 == 0) {
+      bk = c.kc_bias_std * rng.normal();
+      bt = c.t_bias_std_k * rng.normal();
+    }
+    kf[h] = std::clamp(kcs[h] + bk + (h == 0 ? ek.x : ek.next(rng)), 0.03, 1.2);
+    tf[h] = t[h] + bt + (h == 0 ? et.x : et.next(rng));
+  }
+  // Samples: the hourly values at the hours' centres, linear in between (held at the ends).
+  auto at = [&](const std::vector<double>& v, double since_s) {
+    const double x = since_s / 3600.0 - 0.5;
+    if (x <= 0) return v.front();
+    const auto i = static_cast<std::size_t>(x);
+    if (i + 1 >= v.size()) return v.back();
+    const double f = x - static_cast<double>(i);
+    return v[i] * (1 - f) + v[i + 1] * f;
+  };
+  auto clear_at = [&](double tt) {
+    const double x = (tt - r.start_s) / r.step_s;
+    const auto i = std::min(r.size() - 2, static_cast<std::size_t>(std::max(0.0, x)));
+    const double f = std::clamp(x - static_cast<double>(i), 0.0, 1.0);
+    return r.ghi_clear_wm2[i] * (1 - f) + r.ghi_clear_wm2[i + 1] * f;
+  };
+  WeatherSeries out;
+  out.start_s = r.start_s;
+  out.step_s = c.step_s;
+  const auto m = static_cast<std::size_t>(std::floor(span / c.step_s + 1e-9)) + 1;
+  for (std::size_t i = 0; i < m; ++i) {
+    const double since = static_cast<double>(i) * c.step_s;
+    const double clear = clear_at(r.start_s + since);
+    const double k = at(kf, since);
+    out.kc.push_back(k);
+    out.ghi_clear_wm2.push_back(clear);
+    out.ghi_wm2.push_back(k * clear);
+    out.temp_air_c.push_back(at(tf, since));
+  }
+  return out;
+}
+
+WeatherSeries read_weather_csv(const std::filesystem::path& path) {
+  io::TraceReadOptions o;
+  o.required_columns = {"ghi_wm2", "temp_air_c", "ghi_clear_wm2", "kc"};
+  const io::TimeSeries ts = io::read_timeseries_csv(path, o);
+  WeatherSeries w;
+  if (ts.size() < 2) throw InputError(path, 0, "a weather trace needs at least two samples");
+  w.start_s = ts.first_time();
+  w.step_s = ts.times()[1] - ts.times()[0];
+  for (std::size_t i = 1; i < ts.size(); ++i)
+    if (std::fabs(ts.times()[i] - ts.times()[i - 1] - w.step_s) > 1e-6)
+      throw InputError(path, 0, "the samples are not evenly spaced (at sample " + std::to_string(i + 1) +
+                                    "); expected a trace written by evgrid synth weather");
+  w.ghi_wm2 = ts.values(ts.column("ghi_wm2"));
+  w.temp_air_c = ts.values(ts.column("temp_air_c"));
+  w.ghi_clear_wm2 = ts.values(ts.column("ghi_clear_wm2"));
+  w.kc = ts.values(ts.column("kc"));
+  return w;
 }
 
 }  // namespace evgrid::models

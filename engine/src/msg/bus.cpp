@@ -135,7 +135,11 @@ bool plausible_run_start(const void* data, std::size_t len) {
   for (std::int32_t i = 0; i < n; ++i) {
     if (!w.str()) return false;
   }
-  return w.str() && w.pos == len;
+  if (!w.str() || !w.count(n)) return false;  // scenario_toml, n_channels
+  for (std::int32_t i = 0; i < n; ++i) {
+    if (!w.str()) return false;
+  }
+  return w.pos == len;
 }
 
 const ChannelType* find_channel(std::string_view channel) {

@@ -89,6 +89,8 @@ void LcmRecorder::on_start(const RunStart& s) {
   }
   m.n_columns = static_cast<std::int32_t>(s.columns.size());
   m.columns.assign(s.columns.begin(), s.columns.end());
+  m.n_channels = static_cast<std::int32_t>(s.channels.size());
+  for (const MeasurementChannel& c : s.channels) m.channels.push_back(c.name);
   publish(kChRunStart, m);
 }
 
@@ -115,6 +117,15 @@ void LcmRecorder::on_control_step(const ControlStepRecord& r) {
       m.estimate = to_lcm(*r.estimate, devices_);
     } else {
       m.estimate = to_lcm(GridState{kNaN, kNaN, {}, {}}, devices_);
+    }
+    const auto& now = r.measured->channels;
+    const auto& mean = r.measured->channels_mean;
+    m.n_channels = static_cast<std::int32_t>(now.size());
+    for (std::size_t c = 0; c < now.size(); ++c) {
+      m.reading_re.push_back(now[c].real());
+      m.reading_im.push_back(now[c].imag());
+      m.mean_re.push_back(c < mean.size() ? mean[c].real() : kNaN);
+      m.mean_im.push_back(c < mean.size() ? mean[c].imag() : kNaN);
     }
     publish(kChMeasurements, m);
 

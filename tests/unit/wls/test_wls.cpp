@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include "evgrid/errors.hpp"
+#include "evgrid/grid/estimation_model.hpp"
 #include "evgrid/grid/load_network.hpp"
 #include "evgrid/grid/power_flow.hpp"
 #include "wls_core.hpp"
@@ -206,49 +208,21 @@ TEST(WlsEll, AdmittanceModelReproducesTheLoadFlowAndPmusEstimateEveryNode) {
   EXPECT_NEAR(pf.network_side_source_power_kva().real(), pf.p0_kw(), 1e-3);
 
   // The NetworkModel as the engine builds it, PMUs as the ELL scenarios place them.
-  NetworkModel m;
-  std::vector<bool> injects(n, false);
-  for (const auto& pn : a.port_nodes)
-    for (int id : pn) injects[static_cast<std::size_t>(id)] = true;
-  for (int id : a.source_nodes) injects[static_cast<std::size_t>(id)] = true;
+  const NetworkModel m = g::build_network_model(pf, {p4, p6, p20, p14}, {{0, 1, 2}, {0, 1, 2}, {0, 1, 2}, {0, 1, 2}});
   for (std::size_t i = 0; i < n; ++i) {
-    m.nodes.push_back({pf.bus_name(pf.node_bus(i)), pf.node_number(i), pf.node_base_volts(i), !injects[i]});
-    if (!injects[i]) {
-      EXPECT_LT(std::abs(inj[i]), 1e-6) << "zero-injection node " << m.nodes.back().bus;
+    if (m.nodes[i].zero_injection) {
+      EXPECT_LT(std::abs(inj[i]), 1e-6) << "zero-injection node " << m.nodes[i].bus;
     }
   }
-  for (const auto& e : a.y) m.y.push_back({e.row, e.col, e.y});
-  for (const auto& b : a.branches) m.branches.push_back({b.name, b.from_bus, b.to_bus, b.terminals, b.n_from, b.from_nodes, b.to_nodes, b.y, b.rating_amps});
-  m.source_nodes = {a.source_nodes[0], a.source_nodes[1], a.source_nodes[2]};
+  EXPECT_EQ(m.device_nodes[0][0] >= 0, true);
   std::vector<MeasurementChannel> chans;
   for (const char* bus : {"MV", "A_LV", "B_LV", "C_LV", "B04", "B06", "B14", "B20"}) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (m.nodes[i].bus == bus && m.nodes[i].number <= 3) {
-        MeasurementChannel c;
-        c.kind = Kind::Voltage;
-        c.name = std::string(bus) + ".v";
-        c.node = static_cast<int>(i);
-        c.std_rel = 7e-4;
-        chans.push_back(c);
-      }
-    for (std::size_t b = 0; b < m.branches.size(); ++b)
-      for (int end = 0; end < 2; ++end) {
-        const auto& br = m.branches[b];
-        if ((end == 0 ? br.from_bus : br.to_bus) != bus) continue;
-        const auto& nums = end == 0 ? br.from_numbers : br.to_numbers;
-        for (std::size_t c = 0; c < nums.size(); ++c) {
-          if (nums[c] < 1 || nums[c] > 3) continue;
-          MeasurementChannel ch;
-          ch.kind = Kind::Current;
-          ch.name = br.name;
-          ch.branch = static_cast<int>(b);
-          ch.terminal = static_cast<int>(end == 0 ? c : br.n_from + c);
-          ch.std_rel = 1.5e-3;
-          ch.std_abs = 0.05;
-          chans.push_back(ch);
-        }
-      }
+    const auto c = g::pmu_channels(m, bus, {7e-4, 0.0}, {1.5e-3, 0.05});
+    chans.insert(chans.end(), c.begin(), c.end());
   }
+  EXPECT_EQ(g::pmu_channels(m, "B04", {}, {}).size(), 6u);  // 3 voltages, the 3 phases of line a04
+  EXPECT_THROW(g::pmu_channels(m, "B99", {}, {}), evgrid::Error);
+  EXPECT_THROW(g::meter_channels(m, "B05", {}), evgrid::Error);  // no device there
   evgrid::wls::StateEstimator se(m, chans, {});
   std::vector<Cx> z;
   for (const auto& c : chans) {

@@ -31,6 +31,9 @@ struct RunStart {
   std::span<const DeviceDescription> devices;
   /// Columns of timeseries.csv after "time", in order (gcp.p_kw, ..., <device>.<channel>).
   std::span<const std::string> columns;
+  /// The site's measurement channels ([measurements]; empty without), in the order of
+  /// Measurements::channels.
+  std::span<const MeasurementChannel> channels;
 };
 
 /// Every control step, after actuation: what the controller saw and what was applied.

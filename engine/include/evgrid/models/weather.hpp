@@ -81,4 +81,41 @@ WeatherSeries generate_weather(const WeatherConfig& config);
 void write_weather_csv(const std::filesystem::path& path, const WeatherSeries& series,
                        int utc_offset_min = 0);
 
+/// The day-ahead weather forecast process of the synthetic traces: what a numerical weather
+/// prediction (NWP) issued the day before would say about a realised weather series, with the
+/// errors such forecasts have. The forecast never sees the realisation's day type or its
+/// sub-hourly variability:
+///   - the realised clear-sky index is reduced to hourly means (sum GHI / sum clear-sky GHI) and
+///     smoothed by a centred `smoothing_h`-hour moving average (an NWP does not place clouds);
+///   - an error is added: a bias per day ~ N(0, kc_bias_std) plus AR(1) noise of standard
+///     deviation kc_noise_std and correlation time kc_noise_tau_h hours; the index is kept in
+///     [0.03, 1.2];
+///   - the air temperature is the realised hourly mean plus a bias per day ~ N(0, t_bias_std_k)
+///     and AR(1) noise (t_noise_std_k, the same correlation time);
+///   - values between the hourly points are linear; GHI = forecast index x the realisation's
+///     clear-sky GHI (the sun's position is known in advance).
+/// Defaults: chosen before looking at any scenario's result, to give hourly GHI errors of the
+/// size published for day-ahead NWP-based forecasts at single sites in central Europe (a
+/// relative RMSE of 30-50 % of the mean daytime GHI; traces/ell/README.md states what they
+/// give on the ELL days). Deterministic for a seed.
+struct DayAheadWeatherConfig {
+  double smoothing_h = 3.0;      ///< [1, 24]
+  double kc_bias_std = 0.10;     ///< [0, 1]
+  double kc_noise_std = 0.15;    ///< [0, 1]
+  double kc_noise_tau_h = 4.0;   ///< (0, 48]
+  double t_bias_std_k = 1.0;     ///< [0, 10]
+  double t_noise_std_k = 0.7;    ///< [0, 10]
+  double step_s = 300.0;         ///< spacing of the output samples, (0, 3600]
+  std::uint64_t seed = 1;
+};
+
+/// The forecast of `realised` (which must have ghi_clear_wm2 and kc, as generate_weather gives),
+/// over the same span. Throws evgrid::Error naming a config field out of range, or if the
+/// realisation is shorter than an hour.
+WeatherSeries day_ahead_forecast(const WeatherSeries& realised, const DayAheadWeatherConfig& config);
+
+/// Reads a weather trace written by write_weather_csv (time, ghi_wm2, temp_air_c, ghi_clear_wm2,
+/// kc). Throws evgrid::InputError naming the file for a missing column or a bad time grid.
+WeatherSeries read_weather_csv(const std::filesystem::path& path);
+
 }  // namespace evgrid::models
