@@ -40,18 +40,7 @@ struct Ell {
       channels.insert(channels.end(), c.begin(), c.end());
     }
     const std::vector<Cx> v = pf.node_voltages();
-    for (const auto& c : channels) {
-      if (c.kind == evgrid::MeasurementChannel::Kind::Voltage) {
-        truth.push_back(v[static_cast<std::size_t>(c.node)]);
-      } else {
-        const auto& br = model.branches[static_cast<std::size_t>(c.branch)];
-        const std::size_t k = br.terminals.size(), t = static_cast<std::size_t>(c.terminal);
-        Cx i{};
-        for (std::size_t j = 0; j < k; ++j)
-          if (br.terminals[j] >= 0) i += br.y[t * k + j] * v[static_cast<std::size_t>(br.terminals[j])];
-        truth.push_back(i);
-      }
-    }
+    for (const auto& c : channels) truth.push_back(g::channel_value(model, c, v));
   }
 };
 

@@ -73,5 +73,18 @@ check "plan: robust --quantile auto exits 0" "[ $? -eq 0 ]"
 check "plan: the plan has the offset and SoC columns" "grep -q '^time,p_kw,.*,plan.offset_kw,plan.soc_point,plan.soc_low,plan.soc_high$' '$WORK/plan.csv'"
 check "plan: 288 periods" "[ \$(grep -c '^2023-05-16' '$WORK/plan.csv') -eq 288 ]"
 
+# evgrid forecast: the day-ahead weather process, the load model's forecast, their errors.
+"$EVGRID" forecast weather --from traces/ell/day1/weather.csv --seed 3 -o "$WORK/wf.csv" > /dev/null
+check "forecast weather writes 5-min samples over the day" "[ \$(grep -c '^2023-05-1[67]' '$WORK/wf.csv') -eq 289 ]"
+"$EVGRID" forecast weather --from traces/ell/day1/weather.csv --seed 3 -o "$WORK/wf2.csv" > /dev/null
+check "forecast weather is deterministic for a seed" "cmp -s '$WORK/wf.csv' '$WORK/wf2.csv'"
+"$EVGRID" forecast error --truth traces/ell/day1/weather.csv --forecast traces/ell/day1/weather.csv --column ghi_wm2 --daytime > "$WORK/fe.txt"
+check "forecast error of a trace against itself is 0" "grep -q 'bias 0 (0.0 %); RMSE 0; nRMSE 0.0 %' '$WORK/fe.txt'"
+"$EVGRID" forecast load --model traces/ell/office_a_load_model.toml --start 2023-05-16T00:00:00+02:00 -o "$WORK/lf.csv" > /dev/null
+check "forecast load writes the model's day" "[ \$(grep -c '^2023-05-1[67]' '$WORK/lf.csv') -eq 1441 ] && head -3 '$WORK/lf.csv' | grep -q '^time,p_kw,q_kvar$'"
+"$EVGRID" forecast weather --from traces/ell/day1/office_a.csv -o "$WORK/bad.csv" > /dev/null 2> "$WORK/fw.err"
+fw_rc=$?
+check "forecast weather refuses a trace without the weather columns" "[ $fw_rc -eq 2 ] && grep -q 'ghi_wm2' '$WORK/fw.err' && [ ! -e '$WORK/bad.csv' ]"
+
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]

@@ -99,6 +99,12 @@ struct GridState {
   /// at which the engine linearizes the grid model for the controller; an estimator that leaves
   /// it empty gets the model at the true point (and the metrics say so: estimation.v_* NaN).
   std::vector<std::complex<double>> node_v;
+  /// The GCP power at the end of the last control step (the operating point the grid model is
+  /// built at), kW / kvar. In Measurements::grid: the truth. In an estimate: the estimator's;
+  /// NaN if it gives none, and the engine then anchors the model's GCP row at the power that
+  /// node_v implies (exact only for an estimate consistent with the network equations).
+  double gcp_p_now_kw = kNaN;
+  double gcp_q_now_kvar = kNaN;
 };
 
 /// A forecast of one device's power over the controller's horizon, load convention.

@@ -126,8 +126,21 @@ void register_forecast_command(CLI::App& app) {
   err->add_flag("--daytime", *e_nonzero, "Only periods where the truth or the forecast is non-zero (GHI, PV: daytime)");
   err->callback([=] {
     try {
-      const io::TimeSeries a = io::read_timeseries_csv(*e_truth), b = io::read_timeseries_csv(*e_fc);
-      const std::size_t ca = a.column(*e_col), cb = b.column(e_fcol->empty() ? *e_col : *e_fcol);
+      // Other columns may have missing values (a run's timeseries.csv has NaN SoC on empty
+      // plugs): they are filled with 0, but the compared columns must have none.
+      auto read = [](const std::string& path, const std::string& col) {
+        io::TraceReadOptions o;
+        o.required_columns = {col};
+        o.fill = io::FillPolicy::zero;
+        io::TimeSeries ts = io::read_timeseries_csv(path, o);
+        for (const std::string& n : ts.fill_report().notices)
+          if (n.find("'" + col + "'") != std::string::npos)
+            fail("forecast error: " + n + " (the compared column must be complete)", 2);
+        return ts;
+      };
+      const std::string fcol = e_fcol->empty() ? *e_col : *e_fcol;
+      const io::TimeSeries a = read(*e_truth, *e_col), b = read(*e_fc, fcol);
+      const std::size_t ca = a.column(*e_col), cb = b.column(fcol);
       const double t0 = std::max(a.first_time(), b.first_time()), t1 = std::min(a.last_time(), b.last_time());
       if (t1 - t0 < *e_period) fail("forecast error: the traces overlap by less than one period", 2);
       double sum_e = 0, sum_e2 = 0, sum_t = 0;

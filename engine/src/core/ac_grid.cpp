@@ -187,39 +187,24 @@ class AcGrid final : public GridBackend {
   std::span<const MeasurementChannel> channels() const override { return channels_; }
 
   void add_channel_values(std::span<std::complex<double>> sums) const override {
+    node_voltages(v_scratch_);
     for (std::size_t c = 0; c < channels_.size(); ++c) {
       const MeasurementChannel& ch = channels_[c];
-      switch (ch.kind) {
-        case MeasurementChannel::Kind::Voltage:
-          sums[c] += pf_->voltage(pf_->node_bus(static_cast<std::size_t>(ch.node)), pf_->node_number(static_cast<std::size_t>(ch.node)));
-          break;
-        case MeasurementChannel::Kind::Current: {
-          const NetworkModel::Branch& br = model_.branches[static_cast<std::size_t>(ch.branch)];
-          const std::size_t m = br.terminals.size(), t = static_cast<std::size_t>(ch.terminal);
-          std::complex<double> i{};
-          for (std::size_t j = 0; j < m; ++j)
-            if (br.terminals[j] >= 0) i += br.y[t * m + j] * node_v(br.terminals[j]);
-          sums[c] += i;
-          break;
-        }
-        case MeasurementChannel::Kind::Power: {
-          std::complex<double> sum{};
-          for (std::size_t d = 0; d < ports_.size(); ++d)
-            for (std::size_t k = 0; k < ports_[d].phases.size(); ++k)
-              if (model_.device_nodes[d][static_cast<std::size_t>(ports_[d].phases[k])] == ch.node)
-                sum += std::complex<double>(ports_[d].p[k], ports_[d].q[k]);
-          sums[c] += sum;
-          break;
-        }
+      if (ch.kind != MeasurementChannel::Kind::Power) {
+        sums[c] += grid::channel_value(model_, ch, v_scratch_);
+        continue;
       }
+      // A meter measures the devices' power at its node: the ports' set powers there.
+      std::complex<double> sum{};
+      for (std::size_t d = 0; d < ports_.size(); ++d)
+        for (std::size_t k = 0; k < ports_[d].phases.size(); ++k)
+          if (model_.device_nodes[d][static_cast<std::size_t>(ports_[d].phases[k])] == ch.node)
+            sum += std::complex<double>(ports_[d].p[k], ports_[d].q[k]);
+      sums[c] += sum;
     }
   }
 
-  void node_voltages(std::vector<std::complex<double>>& v) const override {
-    const std::size_t n = pf_->num_nodes();
-    v.resize(n);
-    for (std::size_t i = 0; i < n; ++i) v[i] = node_v(static_cast<int>(i));
-  }
+  void node_voltages(std::vector<std::complex<double>>& v) const override { v = pf_->node_voltages(); }
 
   void linearize_at(const GridState& est, std::span<const double> x0, LinearGridModel& m, std::string& why) override {
     const std::size_t nd = ports_.size();
@@ -253,9 +238,11 @@ class AcGrid final : public GridBackend {
     }
     fill_model(*model_pf_, m, why);
     if (!m.valid) return;
-    // Anchor the GCP row at the power the estimated voltages imply (network side: the source's
-    // impedance is not part of what a site estimates).
-    const grid::Complex s0 = model_pf_->network_side_source_power_kva();
+    // Anchor the GCP row at the estimator's GCP power now; without one, at the power the
+    // estimated voltages imply (network side: the source's impedance is not part of what a site
+    // estimates).
+    grid::Complex s0 = model_pf_->network_side_source_power_kva();
+    if (std::isfinite(est.gcp_p_now_kw) && std::isfinite(est.gcp_q_now_kvar)) s0 = {est.gcp_p_now_kw, est.gcp_q_now_kvar};
     const std::size_t c = m.cols();
     for (int r = 0; r < 2; ++r) {
       double ax = 0;
@@ -276,10 +263,6 @@ class AcGrid final : public GridBackend {
   }
 
  private:
-  std::complex<double> node_v(int id) const {
-    return pf_->voltage(pf_->node_bus(static_cast<std::size_t>(id)), pf_->node_number(static_cast<std::size_t>(id)));
-  }
-
   void build_network_model(const Scenario&) {
     std::vector<std::vector<int>> phases;
     for (const Port& p : ports_) phases.push_back(p.phases);
@@ -337,6 +320,7 @@ class AcGrid final : public GridBackend {
   double s_max_kva_ = kInf;
   NetworkModel model_;
   std::vector<MeasurementChannel> channels_;
+  mutable std::vector<std::complex<double>> v_scratch_;
   std::unique_ptr<grid::PowerFlow> model_pf_;  // the controller's model, at the estimated state
 };
 

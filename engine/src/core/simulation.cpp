@@ -252,6 +252,8 @@ void Simulation::Impl::begin(bool write_outputs) {
   for (std::size_t i = 0; i < n; ++i) voltages[i] = grid->device_voltage(i);
   meas.grid.gcp_p_kw = last_solve.gcp_p_kw;
   meas.grid.gcp_q_kvar = last_solve.gcp_q_kvar;
+  meas.grid.gcp_p_now_kw = last_solve.gcp_p_kw;
+  meas.grid.gcp_q_now_kvar = last_solve.gcp_q_kvar;
   draw_instrument_errors();
   grid->add_channel_values(channel_sum);
   channel_samples = 1;
@@ -559,6 +561,8 @@ void Simulation::Impl::physics(double t, double p_disp) {
   }
   meas.grid.gcp_p_kw = p_sum / nphys;
   meas.grid.gcp_q_kvar = q_sum / nphys;
+  meas.grid.gcp_p_now_kw = last_solve.gcp_p_kw;
+  meas.grid.gcp_q_now_kvar = last_solve.gcp_q_kvar;
 }
 
 void Simulation::Impl::measure_linearization_error() {

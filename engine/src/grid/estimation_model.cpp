@@ -102,4 +102,21 @@ std::vector<MeasurementChannel> meter_channels(const NetworkModel& m, const std:
   return out;
 }
 
+std::complex<double> channel_value(const NetworkModel& m, const MeasurementChannel& c, std::span<const std::complex<double>> v) {
+  using Kind = MeasurementChannel::Kind;
+  if (c.kind == Kind::Voltage) return v[static_cast<std::size_t>(c.node)];
+  if (c.kind == Kind::Current) {
+    const auto& br = m.branches[static_cast<std::size_t>(c.branch)];
+    const std::size_t k = br.terminals.size(), t = static_cast<std::size_t>(c.terminal);
+    std::complex<double> i{};
+    for (std::size_t j = 0; j < k; ++j)
+      if (br.terminals[j] >= 0) i += br.y[t * k + j] * v[static_cast<std::size_t>(br.terminals[j])];
+    return i;
+  }
+  std::complex<double> inj{};
+  for (const auto& e : m.y)
+    if (e.row == c.node) inj += e.y * v[static_cast<std::size_t>(e.col)];
+  return -v[static_cast<std::size_t>(c.node)] * std::conj(inj) / 1000.0;
+}
+
 }  // namespace evgrid::grid

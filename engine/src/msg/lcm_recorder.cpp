@@ -116,7 +116,7 @@ void LcmRecorder::on_control_step(const ControlStepRecord& r) {
     if (r.estimate != nullptr) {
       m.estimate = to_lcm(*r.estimate, devices_);
     } else {
-      m.estimate = to_lcm(GridState{kNaN, kNaN, {}, {}}, devices_);
+      m.estimate = to_lcm(GridState{kNaN, kNaN, {}, {}, kNaN, kNaN}, devices_);
     }
     const auto& now = r.measured->channels;
     const auto& mean = r.measured->channels_mean;

@@ -72,4 +72,9 @@ for day in day1 day2; do
   run "$day" "forecast realism off" $(no_forecast "$day")
   # shellcheck disable=SC2046
   run "$day" "all off" "${no_estimation[@]}" "${no_latency[@]}" "${no_dynamics[@]}" $(no_forecast "$day")
+  # Sensitivity beyond the defaults (not realism the defaults claim): a slow DC charger, a slow
+  # link, a poor estimator.
+  run "$day" "+ DC ramp 10 kW/s" --set devices.evcs1.dc_ramp_kw_per_s=10 --set devices.evcs2.dc_ramp_kw_per_s=10
+  run "$day" "+ latency 5 s" --set actuation.latency_s=5
+  run "$day" "+ noisy estimator 5 kW" --set estimator.plugin=noisy --set estimator.p_std_kw=5
 done

@@ -1,6 +1,6 @@
 // Estimator plugin `noisy`: the true state with Gaussian measurement noise of given standard
-// deviations on the GCP powers and the voltage magnitudes (device buses, and every node of the
-// state the engine linearizes at), seeded from the run's seed
+// deviations on the GCP powers and the device-bus voltage magnitudes (and one common magnitude
+// error on the full state the engine linearizes at), seeded from the run's seed
 // (the same scenario and seed give the same noise).
 #include <evgrid/io/synthetic.hpp>
 #include <evgrid/sdk.hpp>
@@ -24,14 +24,19 @@ class Noisy final : public evgrid::Estimator {
     est = m.grid;
     est.gcp_p_kw += p_std_ * rng_.normal();
     est.gcp_q_kvar += q_std_ * rng_.normal();
+    est.gcp_p_now_kw += p_std_ * rng_.normal();
+    est.gcp_q_now_kvar += q_std_ * rng_.normal();
     for (auto& v : est.device_voltages) {
       for (double& x : v.v_pu) {
         if (std::isfinite(x)) x += v_std_ * rng_.normal();
       }
     }
-    // The full state (where the engine linearizes the grid model): every node's magnitude with
-    // the same error distribution, its angle kept.
-    for (auto& v : est.node_v) v *= 1.0 + v_std_ * rng_.normal();
+    // The full state (where the engine linearizes the grid model): the true state scaled by one
+    // common factor with the same error distribution. An independent error per node would not
+    // satisfy the network equations: 0.001 pu across a short cable is hundreds of amperes of
+    // phantom current in the model's line rows. (A real estimator's state is consistent; wls.)
+    const double common = 1.0 + v_std_ * rng_.normal();
+    for (auto& v : est.node_v) v *= common;
   }
 
  private:

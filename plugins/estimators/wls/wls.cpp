@@ -59,9 +59,11 @@ class Wls final : public evgrid::Estimator {
     } catch (const std::exception& e) {
       throw evgrid::Error(std::string(kKalman ? "kalman" : "wls") + " at t = " + std::to_string(m.t_s) + " s: " + e.what());
     }
-    const std::complex<double> s0 = se_mean_->gcp_power_kva();
+    const std::complex<double> s0 = se_mean_->gcp_power_kva(), s_now = se_->gcp_power_kva();
     est.gcp_p_kw = s0.real();
     est.gcp_q_kvar = s0.imag();
+    est.gcp_p_now_kw = s_now.real();
+    est.gcp_q_now_kvar = s_now.imag();
     est.device_voltages.resize(net_->device_nodes.size());
     for (std::size_t d = 0; d < net_->device_nodes.size(); ++d) {
       auto& v = est.device_voltages[d].v_pu;

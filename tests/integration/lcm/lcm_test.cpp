@@ -123,7 +123,7 @@ TEST(LcmBus, MemqRoundTripOfSetpointsAndControllerInput) {
   ps.soc = 0.4;
   ps.departure_s = 1.5e9 + 3600;
   std::vector<std::vector<PointStatus>> status = {{PointStatus{}}, {ps, ps}};
-  GridState g{10.0, 2.0, {PortVoltage{}, PortVoltage{{0.98, kNaN, 1.01}}}, {}};
+  GridState g{10.0, 2.0, {PortVoltage{}, PortVoltage{{0.98, kNaN, 1.01}}}, {}, kNaN, kNaN};
   LinearGridModel lin;
   lin.ports = {"bess1", "evcs1"};
   lin.A_0 = {1, 1, 0, 0, 0, 0, 1, 1};

@@ -204,7 +204,7 @@ TEST(Evcs, DefaultAcDelayIsTheStandardsFiveSecondsAndDcPlugsRampWhenAsked) {
                      "b,dev,ccs1," + at(0) + "," + at(6) + ",60,0.2,0.9,150,3"});
   // Default: an AC EV keeps its old current for the whole first 5-s step after a new pilot.
   auto d = make_device("evcs", station(f));
-  const double full = d.step(5).p_total_kw();
+  d.step(5);
   const double low = 3 * 230.0 * 10.0 / 1000.0;
   d.set({Setpoint{}, Setpoint{}, Setpoint{low, kNaN}});
   const double next = d.step(5).p_total_kw();

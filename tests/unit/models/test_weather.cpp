@@ -152,3 +152,65 @@ TEST(Weather, CsvIsAReadableTrace) {
   EXPECT_NEAR(ts.values(t)[700], w.temp_air_c[700], 1e-3);
   std::filesystem::remove(f);
 }
+
+// The day-ahead forecast process: deterministic for a seed; without errors it is the realised
+// hourly clear-sky index (smoothed over 1 h: unchanged); its errors over many days have the
+// configured bias spread and no systematic bias; it never resolves sub-hourly clouds.
+TEST(DayAheadForecast, IsTheHourlyIndexPlusTheConfiguredErrors) {
+  const m::WeatherSeries r = m::generate_weather(config({DayType::cloudy}, 5));
+  m::DayAheadWeatherConfig c;
+  const m::WeatherSeries a = m::day_ahead_forecast(r, c), b = m::day_ahead_forecast(r, c);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); i += 13) EXPECT_EQ(a.ghi_wm2[i], b.ghi_wm2[i]);
+  EXPECT_EQ(a.size(), 289u);  // 5-min samples over the day, both ends
+  // No errors, no smoothing: at each hour's centre the index is the realised hour's.
+  m::DayAheadWeatherConfig exact;
+  exact.smoothing_h = 1;
+  exact.kc_bias_std = exact.kc_noise_std = exact.t_bias_std_k = exact.t_noise_std_k = 0;
+  const m::WeatherSeries e = m::day_ahead_forecast(r, exact);
+  for (int h = 8; h < 17; ++h) {
+    double g = 0, gc = 0;
+    for (std::size_t i = 0; i + 1 < r.size(); ++i)
+      if (r.time(i) >= r.start_s + h * 3600.0 && r.time(i) < r.start_s + (h + 1) * 3600.0) {
+        g += r.ghi_wm2[i];
+        gc += r.ghi_clear_wm2[i];
+      }
+    const std::size_t centre = static_cast<std::size_t>((h * 3600.0 + 1800.0) / 300.0);
+    EXPECT_NEAR(e.kc[centre], std::clamp(g / gc, 0.03, 1.2), 1e-9) << "hour " << h;
+  }
+  // Over 60 days the daily mean index error has the configured spread (bias 0.10 plus the
+  // AR(1) noise's daily mean) and no systematic bias.
+  std::vector<DayType> days(60, DayType::sunny);
+  const m::WeatherSeries r60 = m::generate_weather(config(days, 9));
+  const m::WeatherSeries f60 = m::day_ahead_forecast(r60, c);
+  double sum = 0, sum2 = 0;
+  for (int d = 0; d < 60; ++d) {
+    double fe = 0, fc = 0, re = 0, rc = 0;
+    for (std::size_t i = 0; i + 1 < f60.size(); ++i)
+      if (f60.time(i) >= f60.start_s + d * 86400.0 && f60.time(i) < f60.start_s + (d + 1) * 86400.0) {
+        fe += f60.ghi_wm2[i];
+        fc += f60.ghi_clear_wm2[i];
+      }
+    for (std::size_t i = 0; i + 1 < r60.size(); ++i)
+      if (r60.time(i) >= r60.start_s + d * 86400.0 && r60.time(i) < r60.start_s + (d + 1) * 86400.0) {
+        re += r60.ghi_wm2[i];
+        rc += r60.ghi_clear_wm2[i];
+      }
+    const double err = fe / fc - re / rc;
+    sum += err;
+    sum2 += err * err;
+  }
+  const double mean = sum / 60, sd = std::sqrt(sum2 / 60 - mean * mean);
+  EXPECT_LT(std::fabs(mean), 0.06);  // clipping at 1.2 on sunny days pulls it slightly negative
+  EXPECT_GT(sd, 0.08);
+  EXPECT_LT(sd, 0.20);
+  // Bad configuration names the field.
+  m::DayAheadWeatherConfig bad;
+  bad.kc_noise_tau_h = 0;
+  try {
+    m::day_ahead_forecast(r, bad);
+    FAIL();
+  } catch (const evgrid::Error& err) {
+    EXPECT_NE(std::string(err.what()).find("kc_noise_tau_h"), std::string::npos) << err.what();
+  }
+}

@@ -225,18 +225,7 @@ TEST(WlsEll, AdmittanceModelReproducesTheLoadFlowAndPmusEstimateEveryNode) {
   EXPECT_THROW(g::meter_channels(m, "B05", {}), evgrid::Error);  // no device there
   evgrid::wls::StateEstimator se(m, chans, {});
   std::vector<Cx> z;
-  for (const auto& c : chans) {
-    if (c.kind == Kind::Voltage) {
-      z.push_back(v[static_cast<std::size_t>(c.node)]);
-    } else {
-      const auto& br = m.branches[static_cast<std::size_t>(c.branch)];
-      const std::size_t k = br.terminals.size(), t = static_cast<std::size_t>(c.terminal);
-      Cx i{};
-      for (std::size_t j = 0; j < k; ++j)
-        if (br.terminals[j] >= 0) i += br.y[t * k + j] * v[static_cast<std::size_t>(br.terminals[j])];
-      z.push_back(i);
-    }
-  }
+  for (const auto& c : chans) z.push_back(g::channel_value(m, c, v));
   const auto& est = se.estimate(z);
   for (std::size_t i = 0; i < n; ++i) EXPECT_LT(std::abs(est[i] - v[i]) / m.nodes[i].base_volts, 1e-8) << m.nodes[i].bus;
   EXPECT_NEAR(se.gcp_power_kva().real(), pf.p0_kw(), 1e-3);

@@ -5,6 +5,8 @@
 // bus without a device.
 #pragma once
 
+#include <complex>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,5 +34,12 @@ std::vector<MeasurementChannel> pmu_channels(const NetworkModel& model, const st
 /// A power meter at `bus`: the power drawn by the devices at each phase node of the bus that has
 /// a device ("meter.BUS.s.a").
 std::vector<MeasurementChannel> meter_channels(const NetworkModel& model, const std::string& bus, ChannelAccuracy power);
+
+/// The value a channel measures at the node voltages v (V, NetworkModel order), without error:
+/// a voltage or current phasor (V, A); for a power channel, the power the node draws from the
+/// network, -V_i conj((Y V)_i) / 1000 (kVA, load convention: at a load-flow solution, the
+/// devices' power there).
+std::complex<double> channel_value(const NetworkModel& model, const MeasurementChannel& channel,
+                                   std::span<const std::complex<double>> v);
 
 }  // namespace evgrid::grid
