@@ -44,11 +44,12 @@ Table read_csv(const fs::path& p) {
 // Runs scenarios/<name>.toml into a fresh temporary directory; returns its metrics.json (the
 // directory stays for the caller to read and remove).
 nlohmann::json run_scenario(const std::string& name, const fs::path& out, evgrid::Scenario* scenario = nullptr,
-                            const std::vector<std::string>& set = {}) {
+                            const std::vector<std::string>& set = {}, const std::string& controller = "") {
   fs::remove_all(out);
   evgrid::ScenarioOverrides o;
   o.output_dir = out;
   o.set = set;
+  o.controller = controller;
   evgrid::Scenario sc = evgrid::load_scenario(fs::path(EVGRID_SOURCE_DIR) / "scenarios" / (name + ".toml"), o);
   if (scenario != nullptr) *scenario = sc;
   evgrid::Simulation sim(sc);
@@ -211,6 +212,58 @@ TEST(EllEstimation, AnUnobservableMeasurementSetIsRefusedNamingNodes) {
   }
   EXPECT_FALSE(fs::exists(out / "metrics.json"));
   fs::remove_all(out);
+}
+
+// The congested ELL variant (issue 16): without control the fast station's cable is overloaded;
+// rt_mpc with the linearized grid keeps every line within its rating in the AC ground truth,
+// the same MPC with grid = "ignore" does not.
+TEST(EllCongested, OnlyTheGridAwareMpcKeepsTheCableWithinItsRating) {
+  const fs::path base = fs::temp_directory_path() / ("evgrid-test-congested-" + std::to_string(getpid()));
+  const std::vector<std::string> common = {"output.lcm_log=false", "counterfactual.enabled=false", "output.timeseries=false"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+  const nlohmann::json none = run_scenario("ell-congested", base / "none", nullptr, with({}), "uncontrolled");
+  const nlohmann::json aware = run_scenario("ell-congested", base / "aware", nullptr, with({}));
+  const nlohmann::json blind = run_scenario("ell-congested", base / "blind", nullptr, with({"controller.grid=ignore"}));
+  for (const auto* m : {&none, &aware, &blind}) ASSERT_EQ((*m)["status"], "finished");
+  EXPECT_GT(none["controller"]["grid"]["current_violations"].get<int>(), 0);
+  EXPECT_GT(none["controller"]["grid"]["max_loading"].get<double>(), 1.02);
+  EXPECT_EQ(aware["controller"]["grid"]["current_violations"].get<int>(), 0);
+  EXPECT_EQ(aware["controller"]["grid"]["voltage_violations"].get<int>(), 0);
+  EXPECT_LE(aware["controller"]["grid"]["max_loading"].get<double>(), 1.0);
+  EXPECT_EQ(aware["controller"]["solver"]["failures"].get<int>(), 0);
+  EXPECT_GT(blind["controller"]["grid"]["current_violations"].get<int>(), 0);
+  // Both MPCs track the plan alike: grid awareness costs the EVs a little, not the tracking.
+  EXPECT_LT(aware["controller"]["tracking"]["rmse_kw"].get<double>(), 1.0);
+  fs::remove_all(base);
+}
+
+// Every baseline controller finishes the ELL day within the devices' limits; rule_based tracks
+// the plan tenfold better than no control with the batteries alone.
+TEST(EllBaselines, EveryBaselineFinishesTheDay) {
+  const fs::path base = fs::temp_directory_path() / ("evgrid-test-baselines-" + std::to_string(getpid()));
+  for (const char* c : {"rule_based", "edf", "llf", "round_robin", "equal_share"}) {
+    evgrid::Scenario sc;
+    const nlohmann::json m = run_scenario("ell-day1", base / c, &sc, {"output.lcm_log=false"}, c);
+    ASSERT_EQ(m["status"], "finished") << c;
+    EXPECT_EQ(m["controller_plugin"], c);
+    EXPECT_EQ(m["controller"]["grid"]["current_violations"].get<int>(), 0) << c;
+    const Table ts = read_csv(base / c / "timeseries.csv");
+    const std::size_t st = ts.col("evcs1.p_kw"), dl = ts.col("evcs1.delivering");
+    for (const auto& r : ts.rows) {
+      ASSERT_LE(r[st], 172.0 + 1e-6) << c;
+      ASSERT_LE(r[dl], 2.0) << c;
+    }
+    if (std::string(c) == "rule_based") {
+      EXPECT_LE(10.0 * m["controller"]["tracking"]["rmse_kw"].get<double>(), m["no_control"]["tracking"]["rmse_kw"].get<double>());
+    } else {
+      // The EV schedulers stay within the plan's budget: they never draw more than no control.
+      EXPECT_LE(m["controller"]["energy"]["gcp_kwh"].get<double>(), m["no_control"]["energy"]["gcp_kwh"].get<double>() + 1e-6) << c;
+    }
+  }
+  fs::remove_all(base);
 }
 
 }  // namespace

@@ -96,8 +96,8 @@ struct GridState {
   /// Every node's voltage phasor, V, in the order of NetworkModel::nodes (evgrid/network_model.hpp),
   /// at the end of the last control step; empty on the copper plate. In Measurements::grid: the
   /// true state (for the `ideal` estimator and the metrics). In an estimate: the estimated state,
-  /// at which the engine linearizes the grid model for the controller; an estimator that leaves
-  /// it empty gets the model at the true point (and the metrics say so: estimation.v_* NaN).
+  /// at which the engine linearizes the grid model for the controller; on an AC grid the engine
+  /// refuses an estimate without it.
   std::vector<std::complex<double>> node_v;
   /// The GCP power at the end of the last control step (the operating point the grid model is
   /// built at), kW / kvar. In Measurements::grid: the truth. In an estimate: the estimator's;

@@ -393,18 +393,26 @@ MpcInstance instance_from_input(const ControllerInput& in, const InstanceOptions
         }
       return out;
     };
-    x.n_v = static_cast<int>(g->b_v.size());
-    x.n_i = static_cast<int>(g->b_i.size());
-    x.A_v = remap(g->A_v, g->b_v.size());
-    x.b_v = g->b_v;
-    x.v_min = g->v_min_pu;
-    x.v_max = g->v_max_pu;
-    x.A_i = remap(g->A_i, g->b_i.size());
-    x.b_i = g->b_i;
-    x.i_max = g->i_max_a;
     x.A_0 = remap(g->A_0, 2);
     x.b_0 = g->b_0;
-    x.s_max_kva = g->s_max_kva > 0 ? g->s_max_kva : kInfinity;
+    if (opt.ignore_grid) {  // grid = "ignore": no voltage, current or S_max rows
+      x.n_v = x.n_i = 0;
+      x.s_max_kva = kInfinity;
+    } else {
+      x.n_v = static_cast<int>(g->b_v.size());
+      x.n_i = static_cast<int>(g->b_i.size());
+      x.A_v = remap(g->A_v, g->b_v.size());
+      x.b_v = g->b_v;
+      x.v_min = g->v_min_pu;
+      x.v_max = g->v_max_pu;
+      for (double& v : x.v_min) v += opt.v_margin_pu;
+      for (double& v : x.v_max) v -= opt.v_margin_pu;
+      x.A_i = remap(g->A_i, g->b_i.size());
+      x.b_i = g->b_i;
+      x.i_max = g->i_max_a;
+      for (double& i : x.i_max) i *= 1.0 - opt.i_margin;
+      x.s_max_kva = g->s_max_kva > 0 ? g->s_max_kva : kInfinity;
+    }
   }
   return x;
 }

@@ -114,6 +114,16 @@ struct InstanceOptions {
   /// request, batteries idle). The seed paper's four-day experiment controls the BESS only.
   bool control_bess = true;
   bool control_evcs = true;
+  /// Parameter `grid = "ignore"`: no voltage, line-current or GCP apparent-power constraint (the
+  /// same MPC, grid-unaware, to measure what grid awareness buys); the GCP power is still
+  /// predicted by the linearized model's A_0, b_0 (losses included).
+  bool ignore_grid = false;
+  /// Safety margins on the grid limits (parameters `i_margin`, `v_margin_pu`): the LP keeps line
+  /// currents below (1 - i_margin) x ampacity and voltages inside [v_min + m, v_max - m], so
+  /// that the linearization's and the estimate's errors do not carry the true AC state over the
+  /// limit (README, "Grid limits and margins").
+  double i_margin = 0.02;
+  double v_margin_pu = 0.002;
 
   bool controls_bess(const DeviceDescription& d) const { return control_bess && d.role == DeviceRole::Storage; }
   bool controls_evcs(const DeviceDescription& d) const { return control_evcs && d.role == DeviceRole::EvCharging; }

@@ -18,6 +18,9 @@ ControllerConfig config_from(const evgrid::ParamSet& ps) {
   const std::string controlled = ps.string("controlled");
   c.instance.control_bess = controlled != "evcs";
   c.instance.control_evcs = controlled != "bess";
+  c.instance.ignore_grid = ps.string("grid") == "ignore";
+  c.instance.i_margin = ps.number("i_margin");
+  c.instance.v_margin_pu = ps.number("v_margin_pu");
   auto& w = c.instance.w;
   w.disp = ps.number("w_disp");
   w.ev_soc = ps.number("w_ev_soc");
@@ -38,6 +41,12 @@ class RtMpc final : public evgrid::Controller {
     return {
         p::string("backend", "ipopt", "ipopt|clp",
                   "LP solver: ipopt (interior point, the paper's) or clp (dual simplex, warm-started)."),
+        p::string("grid", "linearized", "linearized|ignore",
+                  "linearized: voltage, line-current and GCP S_max constraints from the linearized grid model; ignore: none "
+                  "(the same MPC, grid-unaware; the GCP power is still predicted with the model's losses)."),
+        p::number("i_margin", "1", 0.02, 0.0, 0.5,
+                  "Line currents are kept below (1 - i_margin) x ampacity (model and estimation errors)."),
+        p::number("v_margin_pu", "pu", 0.002, 0.0, 0.05, "Voltages are kept this far inside [v_min, v_max]."),
         p::string("controlled", "bess+evcs", "bess+evcs|bess|evcs",
                   "Device roles the MPC sets: bess+evcs = every storage and EV-charging device (the paper's "
                   "days 1 and 2), bess = storage only (its four-day run: EVs charge as they request, forecast by "

@@ -386,9 +386,10 @@ TEST(RtMpcInstance, TargetIsInterpolatedToTheHorizonEnd) {
 
 class RtMpcBoth : public ::testing::TestWithParam<std::string> {
  protected:
-  MpcController make() {
+  MpcController make(double v_margin_pu = 0.0) {
     ControllerConfig c;
     c.backend = GetParam();
+    c.instance.v_margin_pu = v_margin_pu;  // the tests state exact limits; the margin has its own test
     return MpcController(c);
   }
 };
@@ -566,6 +567,12 @@ TEST_P(RtMpcBoth, ConverterCircleHoldsWhenVoltageNeedsReactivePower) {
     EXPECT_LE(pj * pj + qj * qj, 150.0 * 150.0 * (1 + 1e-9)) << j;
     EXPECT_LE(qj, -100.0 + 1e-6) << j;
   }
+  // With the default voltage margin (0.002 pu) the battery keeps the voltage 0.002 pu inside the
+  // limit: v = 0.95 - 4e-4 q >= 0.992 <=> q <= -105.
+  MpcController with_margin = make(0.002);
+  ControllerOutput out2 = s.output();
+  with_margin.compute(s.input(), out2);
+  EXPECT_NEAR(out2.setpoints[b][0].q_kvar, -105.0, 1e-4);
 }
 
 TEST_P(RtMpcBoth, InfeasibleGridLimitsFallBackWithoutThrowing) {

@@ -1,0 +1,2 @@
+# Controller plugin equal_share: one of the EV-scheduling baselines built from plugins/controllers/common/ev_schedulers.cpp (README.md).
+evgrid_add_plugin(equal_share KIND controller SOURCES ${PROJECT_SOURCE_DIR}/plugins/controllers/common/ev_schedulers.cpp DEFINITIONS EVGRID_EV_POLICY=4)
