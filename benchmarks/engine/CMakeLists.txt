@@ -1,2 +1,4 @@
 evgrid_add_benchmark(bench_engine SOURCES bench_engine.cpp LIBS evgrid)
 add_dependencies(bench_engine evgrid_cli)
+evgrid_add_benchmark(bench_baselines SOURCES bench_baselines.cpp LIBS evgrid)
+add_dependencies(bench_baselines evgrid_controller_rule_based evgrid_controller_edf evgrid_controller_llf evgrid_controller_round_robin evgrid_controller_equal_share)

@@ -41,21 +41,25 @@ void register_compare_command(CLI::App& app) {
   auto* c = app.add_subcommand("compare", "Markdown table of finished runs' metrics (controllers side by side)");
   c->add_option("runs", *dirs, "Run directories (each with metrics.json)")->required();
   c->callback([dirs] {
-    std::printf("| run | scenario | controller | RMSE, kW | AEE, kWh | MAE, kW | factors (RMSE / AEE / MAE) | EV unmet, kWh | "
-                "V viol. (node-steps) | V min / max, pu | I viol. (line-steps) | max loading | solver failures | controller median / p99, ms |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::vector<nlohmann::json> all;
     for (const std::string& d : *dirs) {
       const std::filesystem::path f = std::filesystem::path(d) / "metrics.json";
       std::ifstream in(f);
       if (!in) fail("compare: " + f.string() + ": cannot open (not a run directory?)", 2);
-      nlohmann::json m;
       try {
-        m = nlohmann::json::parse(in);
+        all.push_back(nlohmann::json::parse(in));
       } catch (const std::exception& e) {
         fail("compare: " + f.string() + ": not valid JSON: " + e.what(), 2);
       }
-      if (m.value("status", "") != "finished")
-        fail("compare: " + f.string() + ": status is '" + m.value("status", "") + "'; expected a finished run", 2);
+      if (all.back().value("status", "") != "finished")
+        fail("compare: " + f.string() + ": status is '" + all.back().value("status", "") + "'; expected a finished run", 2);
+    }
+    std::printf("| run | scenario | controller | RMSE, kW | AEE, kWh | MAE, kW | factors (RMSE / AEE / MAE) | EV unmet, kWh | "
+                "V viol. (node-steps) | V min / max, pu | I viol. (line-steps) | max loading | solver failures | controller median / p99, ms |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (std::size_t r = 0; r < dirs->size(); ++r) {
+      const std::string& d = (*dirs)[r];
+      const nlohmann::json& m = all[r];
       const auto& ct = m["controller"];
       auto factor = [&](const char* k) {
         const double a = num(ct, {"tracking", k}), b = num(m, {"no_control", "tracking", k});

@@ -46,20 +46,22 @@ void register_forecast_command(CLI::App& app) {
   auto* weather = fc->add_subcommand(
       "weather", "The day-ahead NWP-like forecast of a realised weather trace (hourly, smoothed, with a daily bias and AR(1) error)");
   weather->add_option("--from", *w_in, "Realised weather trace (evgrid synth weather)")->required();
-  weather->add_option("--seed", wcfg->seed, "Random seed of the forecast errors");
-  weather->add_option("--smoothing-h", wcfg->smoothing_h, "Moving average of the hourly clear-sky index, h");
-  weather->add_option("--kc-bias-std", wcfg->kc_bias_std, "Std of the clear-sky index bias of each day");
-  weather->add_option("--kc-noise-std", wcfg->kc_noise_std, "Std of the hourly AR(1) clear-sky index error");
-  weather->add_option("--kc-noise-tau-h", wcfg->kc_noise_tau_h, "Correlation time of the errors, h");
-  weather->add_option("--t-bias-std-k", wcfg->t_bias_std_k, "Std of the air temperature bias of each day, K");
-  weather->add_option("--t-noise-std-k", wcfg->t_noise_std_k, "Std of the hourly AR(1) temperature error, K");
-  weather->add_option("--step-s", wcfg->step_s, "Spacing of the written samples, s");
+  weather->add_option("--seed", wcfg->seed, "Random seed of the forecast errors")->capture_default_str();
+  weather->add_option("--smoothing-h", wcfg->smoothing_h, "Moving average of the hourly clear-sky index, h")->capture_default_str();
+  weather->add_option("--kc-bias-std", wcfg->kc_bias_std, "Std of the clear-sky index bias of each day")->capture_default_str();
+  weather->add_option("--kc-noise-std", wcfg->kc_noise_std, "Std of the hourly AR(1) clear-sky index error")->capture_default_str();
+  weather->add_option("--kc-noise-tau-h", wcfg->kc_noise_tau_h, "Correlation time of the errors, h")->capture_default_str();
+  weather->add_option("--t-bias-std-k", wcfg->t_bias_std_k, "Std of the air temperature bias of each day, K")->capture_default_str();
+  weather->add_option("--t-noise-std-k", wcfg->t_noise_std_k, "Std of the hourly AR(1) temperature error, K")->capture_default_str();
+  weather->add_option("--step-s", wcfg->step_s, "Spacing of the written samples, s")->capture_default_str();
   weather->add_option("-o,--output", *w_out, "Forecast trace to write")->required();
   weather->callback([wcfg, w_in, w_out] {
     try {
       const models::WeatherSeries r = models::read_weather_csv(*w_in);
       const models::WeatherSeries f = models::day_ahead_forecast(r, *wcfg);
-      models::write_weather_csv(*w_out, f, offset_of_file(*w_in));
+      models::write_weather_csv(*w_out, f, offset_of_file(*w_in),
+                                "day-ahead weather forecast of " + *w_in + " (evgrid forecast weather --seed " +
+                                    std::to_string(wcfg->seed) + ", engine/include/evgrid/models/weather.hpp)");
       std::printf("wrote %s: %zu samples\n", w_out->c_str(), f.size());
     } catch (const Error& e) {
       fail(e.what(), 2);

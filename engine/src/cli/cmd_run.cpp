@@ -150,6 +150,8 @@ void register_run_command(CLI::App& app) {
       RunOptions ro;
       ro.progress = [&](double f) { bar.update(f); };
       s = sim.run(ro);
+    } catch (const InputError& e) {
+      fail(e.what(), 2);  // a scenario error found when the plugins and the grid are set up
     } catch (const Error& e) {
       fail(e.what(), 1);
     }

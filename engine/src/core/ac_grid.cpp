@@ -279,14 +279,18 @@ class AcGrid final : public GridBackend {
           in.noise_abs};
     };
     auto add = [&](const std::string& key, const std::string& bus, auto&& make) {
+      const SourceLocation& at = key == "pmu_buses" ? ms.pmu_where : ms.power_where;
       try {
         auto c = make(bus);
         channels_.insert(channels_.end(), c.begin(), c.end());
       } catch (const Error& e) {
-        throw InputError(ms.where.file, ms.where.line, "measurements." + key + ": " + e.what() +
-                                                           (std::string(e.what()).find("not in the grid") != std::string::npos
-                                                                ? " " + sc.grid.file.string()
-                                                                : ""));
+        std::string msg = "measurements." + key + ": " + e.what();
+        if (msg.find("not in the grid") != std::string::npos) {
+          msg += " " + sc.grid.file.string() + "; expected one of its " + std::to_string(pf_->num_buses()) + " buses (";
+          for (std::size_t b = 0; b < pf_->num_buses() && b < 8; ++b) msg += (b ? ", " : "") + pf_->bus_name(b);
+          msg += pf_->num_buses() > 8 ? ", ...)" : ")";
+        }
+        throw InputError(at.file, at.line, msg);
       }
     };
     for (const std::string& bus : ms.pmu_buses)

@@ -63,6 +63,10 @@ nlohmann::ordered_json StorageRemovedReplay::replay(const Scenario& sc) const {
   m.on_end(RunEnd{});
   nlohmann::ordered_json full = m.section(), out;
   for (const char* key : {"tracking", "tracking_30s", "energy", "grid"}) out[key] = full[key];
+  // The replay solves the grid for voltages and the GCP power; it does not evaluate line
+  // currents or a linearized model: those figures are not measured here (null, "-" in tables).
+  for (const char* key : {"max_loading", "current_violations", "linearization_error_max_pu", "linearization_error_rms_pu"})
+    out["grid"][key] = nullptr;
   return out;
 }
 

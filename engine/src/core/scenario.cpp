@@ -868,6 +868,10 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
       }
       return out;
     };
+    m.declared = root.get("measurements") != nullptr;
+    m.pmu_where = m.power_where = m.where;
+    if (const toml::node* n = mt->get("pmu_buses")) m.pmu_where = r.where(*n);
+    if (const toml::node* n = mt->get("power_buses")) m.power_where = r.where(*n);
     m.pmu_buses = buses("pmu_buses");
     m.power_buses = buses("power_buses");
     // Defaults (docs/scenarios.md, "Measurements"): PMUs on class-0.1 voltage and class-0.2

@@ -182,7 +182,16 @@ void Simulation::Impl::setup() {
   planner = PluginHost::create<Planner>(sc.planner.library, sc.planner.params);
   planner->init(with_seed("planner"));
   estimator = PluginHost::create<Estimator>(sc.estimator.library, sc.estimator.params);
-  estimator->init(with_seed("estimator"));
+  try {
+    estimator->init(with_seed("estimator"));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // What an estimator refuses at init is the scenario's measurement set or grid: name the
+    // [measurements] table (or [estimator] without one).
+    const SourceLocation& at = sc.measurements.declared ? sc.measurements.pmu_where : sc.estimator.where;
+    throw InputError(at.file, at.line, "estimator '" + sc.estimator.library->name() + "': " + e.what());
+  }
   controller = PluginHost::create<Controller>(sc.controller.library, sc.controller.params);
   controller->init(with_seed("controller"), descs);
 }

@@ -198,11 +198,11 @@ WeatherSeries generate_weather(const WeatherConfig& c) {
   return w;
 }
 
-void write_weather_csv(const std::filesystem::path& path, const WeatherSeries& s, int utc_offset_min) {
+void write_weather_csv(const std::filesystem::path& path, const WeatherSeries& s, int utc_offset_min,
+                       const std::string& comment) {
   std::ofstream f(path);
   if (!f) throw Error(path.string() + ": cannot open for writing the weather trace");
-  f << "# synthetic weather (evgrid::models::generate_weather, docs/pv.md)\n"
-       "time,ghi_wm2,temp_air_c,ghi_clear_wm2,kc\n";
+  f << "# " << comment << "\ntime,ghi_wm2,temp_air_c,ghi_clear_wm2,kc\n";
   char b[96];
   for (std::size_t i = 0; i < s.size(); ++i) {
     std::snprintf(b, sizeof b, ",%.3f,%.3f,%.3f,%.5f\n", s.ghi_wm2[i], s.temp_air_c[i],

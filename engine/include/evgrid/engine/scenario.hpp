@@ -84,7 +84,9 @@ struct MeasurementSpec {
   /// Power meters: the power drawn by the devices at each phase of the bus that has a device.
   std::vector<std::string> power_buses;
   Instrument voltage, current, power;
-  SourceLocation where;          ///< the [measurements] table (for errors naming a bus)
+  bool declared = false;         ///< the scenario has a [measurements] table
+  SourceLocation where;          ///< the [measurements] table
+  SourceLocation pmu_where, power_where;  ///< the pmu_buses / power_buses values (a line or --set)
 };
 
 struct OutputSpec {

@@ -79,7 +79,8 @@ WeatherSeries generate_weather(const WeatherConfig& config);
 /// Writes `time,ghi_wm2,temp_air_c,ghi_clear_wm2,kc` as a trace CSV (docs/traces.md), times in
 /// ISO 8601 with the given UTC offset. Throws evgrid::Error if the file cannot be written.
 void write_weather_csv(const std::filesystem::path& path, const WeatherSeries& series,
-                       int utc_offset_min = 0);
+                       int utc_offset_min = 0,
+                       const std::string& comment = "synthetic weather (evgrid::models::generate_weather, docs/pv.md)");
 
 /// The day-ahead weather forecast process of the synthetic traces: what a numerical weather
 /// prediction (NWP) issued the day before would say about a realised weather series, with the
