@@ -427,6 +427,23 @@ TEST(Run, ABatteryPluginOfAnotherNameIsCountedAndControlledByItsRole) {
   EXPECT_NE(slurp(out / "timeseries.csv").find(",store.soc"), std::string::npos);
 }
 
+// The baseline rule_based finds the same battery by its role and tracks with it.
+TEST(Run, RuleBasedControlsABatteryPluginOfAnotherName) {
+  fs::path out = temp_dir("acme-rb");
+  fs::path f = write_scenario("acme-rb", acme_scenario());
+  evgrid::ScenarioOverrides o;
+  o.output_dir = out;
+  o.controller = "rule_based";
+  evgrid::Simulation sim(evgrid::load_scenario(f, o));
+  sim.run();
+  nlohmann::json m = metrics(out);
+  ASSERT_EQ(m["status"], "finished");
+  EXPECT_EQ(m["controller_plugin"], "rule_based");
+  EXPECT_GT(m["controller"]["bess"]["throughput_kwh"].get<double>(), 10.0);
+  const double rmse = m["controller"]["tracking"]["rmse_kw"], rmse_nc = m["no_control"]["tracking"]["rmse_kw"];
+  EXPECT_LT(rmse, 0.2 * rmse_nc) << rmse << " vs " << rmse_nc;
+}
+
 TEST(Run, TheWorkedControllerOfThePluginGuideTracksThePlan) {
   fs::path out = temp_dir("tracker");
   evgrid::ScenarioOverrides o;

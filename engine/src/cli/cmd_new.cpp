@@ -500,7 +500,11 @@ constexpr const char* kEstimatorCpp = R"TEMPLATE(// Estimator plugin `@name@` (m
 // (the GCP power averaged over it, the device-bus voltages, every device's status) and the grid
 // state it hands to the controller. This one passes the voltages on and filters the GCP power:
 //     p_est = alpha * p_measured + (1 - alpha) * p_est
-// alpha = 1 gives the measurement itself (the `ideal` estimator).
+// alpha = 1 gives the measurement itself (the `ideal` estimator). Measurements::grid is the TRUE
+// state (this template, like `ideal` and `noisy`, works on the truth); an estimator that models a
+// real one works from the instruments' readings, Measurements::channels, and RunInfo::network
+// (docs/plugins.md, "Estimators"; plugins/estimators/wls). On an AC grid it must fill
+// GridState::node_v, the full state the engine linearizes the grid model at (copied here).
 #include <evgrid/sdk.hpp>
 
 #include <vector>
