@@ -113,17 +113,23 @@ void register_synth_command(CLI::App& app) {
   auto resample = std::make_shared<io::SessionResampleOptions>();
   auto commuter = std::make_shared<io::CommuterOptions>();
   auto commuters = std::make_shared<bool>(false);
+  auto residential = std::make_shared<bool>(false);
+  auto home = std::make_shared<io::ResidentialOptions>();
   auto station = std::make_shared<std::string>();
-  auto* sessions = synth->add_subcommand("sessions", "EV sessions: resampled from the DESL EVCS1 data, or commuters");
+  auto* sessions = synth->add_subcommand("sessions", "EV sessions: resampled from the DESL EVCS1 data, workplace commuters or home charging");
   add_common(sessions, *so);
   sessions->add_option("--desl", *desl, "Resample from this DESL EVCS1 export (traces/desl-evcs1/sessions.csv)");
   sessions->add_flag("--commuters", *commuters, "Workplace commuters instead (weekdays only)");
+  sessions->add_flag("--residential", *residential, "Home charging instead: evening arrivals, overnight stays, every day");
+  sessions->add_option("--plug-in-probability", home->plug_in_probability, "Residential: probability that the EV plugs in on a day")
+      ->capture_default_str();
   sessions->add_option("--station", *station, "Station name of the sessions")->required();
   sessions->add_option("--weekday-scale", resample->weekday_scale, "DESL: scale the mean number of weekday sessions");
   sessions->add_option("--weekend-scale", resample->weekend_scale, "DESL: scale the mean number of weekend sessions");
   sessions->add_option("--per-weekday", commuter->sessions_per_weekday, "Commuters: mean sessions per weekday");
   sessions->callback([=] {
-    if (desl->empty() == !*commuters) fail("synth sessions: give exactly one of --desl FILE or --commuters", 2);
+    if ((!desl->empty()) + (*commuters ? 1 : 0) + (*residential ? 1 : 0) != 1)
+      fail("synth sessions: give exactly one of --desl FILE, --commuters or --residential", 2);
     auto [t0, off] = parse_start(so->start);
     std::vector<io::EvSession> out;
     try {
@@ -133,6 +139,12 @@ void register_synth_command(CLI::App& app) {
         o.utc_offset_min = off;
         o.seed = so->seed;
         out = io::resample_sessions(io::import_desl_evcs1(*desl).sessions, t0, so->days, o);
+      } else if (*residential) {
+        io::ResidentialOptions o = *home;
+        o.station = *station;
+        o.utc_offset_min = off;
+        o.seed = so->seed;
+        out = io::synth_residential_sessions(t0, so->days, o);
       } else {
         io::CommuterOptions o = *commuter;
         o.station = *station;

@@ -186,4 +186,41 @@ std::vector<EvSession> synth_commuter_sessions(double start_s, int days, const C
   return out;
 }
 
+std::vector<EvSession> synth_residential_sessions(double start_s, int days, const ResidentialOptions& o) {
+  if (o.capacities_kwh.empty() || o.max_kw.empty()) throw Error("synth_residential_sessions: empty capacity or power list");
+  if (!(o.plug_in_probability >= 0 && o.plug_in_probability <= 1))
+    throw Error("synth_residential_sessions: plug_in_probability must be in [0, 1]");
+  if (o.arrival_min_h > o.arrival_max_h || o.departure_min_h > o.departure_max_h || o.soc_min > o.soc_max ||
+      o.target_min > o.target_max)
+    throw Error("synth_residential_sessions: a lower bound is above its upper bound");
+  Rng rng(o.seed);
+  std::vector<EvSession> out;
+  for (int d = 0; d < days; ++d) {
+    const double day0 = local_midnight(start_s + d * 86400.0 + 43200.0, o.utc_offset_min);
+    std::vector<EvSession> today;
+    // Draw every variate whether or not the EV plugs in, so that one day's draw does not shift
+    // the next day's.
+    const bool plugs_in = rng.uniform() < o.plug_in_probability;
+    const double arr_h = std::clamp(rng.normal(o.arrival_h, o.arrival_sd_h), o.arrival_min_h, o.arrival_max_h);
+    const double dep_h = std::clamp(rng.normal(o.departure_h, o.departure_sd_h), o.departure_min_h, o.departure_max_h);
+    const double soc = rng.uniform(o.soc_min, o.soc_max), target = rng.uniform(o.target_min, o.target_max);
+    const double cap = o.capacities_kwh[rng.index(o.capacities_kwh.size())];
+    const double kw = o.max_kw[rng.index(o.max_kw.size())];
+    const bool single = rng.uniform() < o.single_phase_share;
+    if (!plugs_in) continue;
+    EvSession s;
+    s.station = o.station;
+    s.arrival_s = day0 + std::round(arr_h * 60.0) * 60.0;
+    s.departure_s = day0 + 86400.0 + std::round(dep_h * 60.0) * 60.0;
+    s.soc_arrival = std::round(soc * 1000.0) / 1000.0;
+    s.soc_target = std::max(s.soc_arrival, std::round(target * 1000.0) / 1000.0);
+    s.capacity_kwh = cap;
+    s.max_kw = kw;
+    s.ev_phases = single ? 1 : 3;
+    today.push_back(s);
+    append_day(out, today, o.station);
+  }
+  return out;
+}
+
 }  // namespace evgrid::io

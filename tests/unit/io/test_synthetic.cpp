@@ -74,6 +74,41 @@ TEST(CommuterSessions, OnlyOnWeekdaysWithLongStays) {
   }
 }
 
+TEST(ResidentialSessions, EveningArrivalsOvernightStaysEveryDay) {
+  ResidentialOptions o;
+  o.utc_offset_min = 120;
+  o.plug_in_probability = 0.6;
+  const auto s = synth_residential_sessions(kMonday, 200, o);
+  EXPECT_NEAR(static_cast<double>(s.size()) / 200.0, 0.6, 0.08);
+  int weekend = 0, single = 0;
+  double arr = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto& e = s[i];
+    EXPECT_NO_THROW(validate_session(e));
+    const double arr_h = std::fmod(e.arrival_s + 7200.0, 86400.0) / 3600.0, dep_h = std::fmod(e.departure_s + 7200.0, 86400.0) / 3600.0;
+    EXPECT_GE(arr_h, 14.0 - 1e-9);
+    EXPECT_LE(arr_h, 23.5 + 1e-9);
+    EXPECT_GE(dep_h, 5.0 - 1e-9);
+    EXPECT_LE(dep_h, 11.0 + 1e-9);
+    EXPECT_GT(e.departure_s - e.arrival_s, 5.5 * 3600.0);  // overnight
+    if (i > 0) {
+      EXPECT_GE(e.arrival_s, s[i - 1].departure_s);  // one EV per home: no overlap
+    }
+    weekend += is_weekend(e.arrival_s, 120) ? 1 : 0;
+    single += e.ev_phases == 1 ? 1 : 0;
+    arr += arr_h;
+  }
+  EXPECT_GT(weekend, 30);  // every day, weekends included
+  EXPECT_NEAR(arr / static_cast<double>(s.size()), 18.0, 0.3);
+  EXPECT_NEAR(static_cast<double>(single) / static_cast<double>(s.size()), 0.4, 0.1);
+  // Deterministic for a seed; another seed is another draw.
+  EXPECT_EQ(synth_residential_sessions(kMonday, 10, o).front().arrival_s, s.front().arrival_s);
+  o.seed = 2;
+  EXPECT_NE(synth_residential_sessions(kMonday, 10, o).front().arrival_s, s.front().arrival_s);
+  o.plug_in_probability = 1.5;
+  EXPECT_THROW(synth_residential_sessions(kMonday, 1, o), evgrid::Error);
+}
+
 TEST(IsWeekend, UsesTheLocalDate) {
   EXPECT_FALSE(is_weekend(kMonday, 120));
   EXPECT_TRUE(is_weekend(kMonday - 1, 120));      // Sunday 23:59:59 local

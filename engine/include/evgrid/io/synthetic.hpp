@@ -92,6 +92,30 @@ struct CommuterOptions {
 };
 std::vector<EvSession> synth_commuter_sessions(double start_s, int days, const CommuterOptions& o);
 
+/// Home charging: one EV per home charger, every day (weekends included) plugged in with
+/// probability `plug_in_probability`, arriving in the evening ~ N(arrival_h, arrival_sd_h)
+/// clamped to [arrival_min_h, arrival_max_h] local time, leaving the next morning ~
+/// N(departure_h, departure_sd_h) clamped to [departure_min_h, departure_max_h]; SoC at arrival
+/// U[soc_min, soc_max], target U[target_min, target_max], capacity and on-board charger power
+/// drawn from the lists, single-phase with probability single_phase_share. The statistics are
+/// ASSUMED, of the shape home-charging trials report (an evening plug-in peak, overnight stays):
+/// docs/traces.md, "Residential sessions". Sessions are sorted and numbered per station.
+struct ResidentialOptions {
+  std::string station = "home";
+  double plug_in_probability = 0.6;
+  double arrival_h = 18.0, arrival_sd_h = 1.5, arrival_min_h = 14.0, arrival_max_h = 23.5;
+  double departure_h = 7.5, departure_sd_h = 1.0, departure_min_h = 5.0, departure_max_h = 11.0;
+  double soc_min = 0.2, soc_max = 0.6;
+  double target_min = 0.8, target_max = 1.0;
+  std::vector<double> capacities_kwh = {40.0, 58.0, 64.0, 77.0};
+  std::vector<double> max_kw = {3.7, 7.4, 11.0};
+  double single_phase_share = 0.4;
+  int utc_offset_min = 0;
+  std::uint64_t seed = 1;
+};
+/// Throws evgrid::Error for an empty list, a probability outside [0, 1] or inverted bounds.
+std::vector<EvSession> synth_residential_sessions(double start_s, int days, const ResidentialOptions& o);
+
 /// True if the local date of t (at the offset) is a Saturday or Sunday.
 bool is_weekend(double t_utc, int utc_offset_min);
 
