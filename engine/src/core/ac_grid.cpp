@@ -70,7 +70,9 @@ class AcGrid final : public GridBackend {
         if (n >= 1 && n <= 3) nodes_.push_back({b, n});
       }
     }
-    build_network_model(sc);
+    std::vector<std::vector<int>> phases;
+    for (const Port& p : ports_) phases.push_back(p.phases);
+    model_ = grid::build_network_model(*pf_, ids_, phases);
     resolve_channels(sc);
   }
 
@@ -187,6 +189,7 @@ class AcGrid final : public GridBackend {
   std::span<const MeasurementChannel> channels() const override { return channels_; }
 
   void add_channel_values(std::span<std::complex<double>> sums) const override {
+    if (channels_.empty()) return;  // every physics step: nothing to copy without instruments
     node_voltages(v_scratch_);
     for (std::size_t c = 0; c < channels_.size(); ++c) {
       const MeasurementChannel& ch = channels_[c];
@@ -263,12 +266,6 @@ class AcGrid final : public GridBackend {
   }
 
  private:
-  void build_network_model(const Scenario&) {
-    std::vector<std::vector<int>> phases;
-    for (const Port& p : ports_) phases.push_back(p.phases);
-    model_ = grid::build_network_model(*pf_, ids_, phases);
-  }
-
   void resolve_channels(const Scenario& sc) {
     const MeasurementSpec& ms = sc.measurements;
     auto accuracy = [](const MeasurementSpec::Instrument& in) {

@@ -201,9 +201,7 @@ void Simulation::Impl::draw_instrument_errors() {
   io::Rng rng(instance_seed(sc.seed, "measurements"));
   instrument_error.assign(ch.size(), std::complex<double>(1.0, 0.0));
   for (std::size_t c = 0; c < ch.size(); ++c) {
-    const MeasurementSpec::Instrument& in = ch[c].kind == MeasurementChannel::Kind::Voltage   ? sc.measurements.voltage
-                                            : ch[c].kind == MeasurementChannel::Kind::Current ? sc.measurements.current
-                                                                                              : sc.measurements.power;
+    const MeasurementSpec::Instrument& in = sc.measurements.instrument(ch[c].kind);
     const double g = in.gain_std * rng.normal();
     const double phi = in.phase_std_rad * rng.normal();
     instrument_error[c] = std::polar(1.0 + g, phi);
@@ -220,9 +218,7 @@ void Simulation::Impl::read_instruments() {
   channel_now.assign(ch.size(), {});
   grid->add_channel_values(channel_now);  // the last physics step's solution: the latest frame
   for (std::size_t c = 0; c < ch.size(); ++c) {
-    const MeasurementSpec::Instrument& in = ch[c].kind == MeasurementChannel::Kind::Voltage   ? sc.measurements.voltage
-                                            : ch[c].kind == MeasurementChannel::Kind::Current ? sc.measurements.current
-                                                                                              : sc.measurements.power;
+    const MeasurementSpec::Instrument& in = sc.measurements.instrument(ch[c].kind);
     const std::complex<double> mean = channel_samples > 0 ? channel_sum[c] / static_cast<double>(channel_samples) : channel_now[c];
     auto read = [&](std::complex<double> x) {
       const double sd = in.noise_rel * std::abs(x) + in.noise_abs;

@@ -219,7 +219,8 @@ bool StateEstimator::solve(std::span<const std::complex<double>> z) {
     // Unobservable after a removal: G is (numerically) singular.
     const Eigen::VectorXd d = llt.solve(rhs);
     if (!d.allFinite()) return false;
-    const double dmin = llt.matrixL().toDenseMatrix().diagonal().minCoeff(), dmax = llt.matrixL().toDenseMatrix().diagonal().maxCoeff();
+    const auto diag = llt.matrixLLT().diagonal();  // L's diagonal, without forming L
+    const double dmin = diag.minCoeff(), dmax = diag.maxCoeff();
     if (!(dmin > 1e-7 * dmax)) return false;
     xi += d;
     ++report_.iterations;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "evgrid/engine/plugin_host.hpp"
+#include "evgrid/network_model.hpp"
 #include "evgrid/params.hpp"
 
 namespace evgrid {
@@ -84,6 +85,9 @@ struct MeasurementSpec {
   /// Power meters: the power drawn by the devices at each phase of the bus that has a device.
   std::vector<std::string> power_buses;
   Instrument voltage, current, power;
+  const Instrument& instrument(MeasurementChannel::Kind k) const {
+    return k == MeasurementChannel::Kind::Voltage ? voltage : k == MeasurementChannel::Kind::Current ? current : power;
+  }
   bool declared = false;         ///< the scenario has a [measurements] table
   SourceLocation where;          ///< the [measurements] table
   SourceLocation pmu_where, power_where;  ///< the pmu_buses / power_buses values (a line or --set)
