@@ -61,6 +61,12 @@ struct NetworkModel {
   /// The GCP (source) bus's phase nodes a, b, c (-1 where absent). The GCP power is the power
   /// the source delivers into the network there: sum_k V_k conj((Y V)_k), kVA / 1000.
   std::array<int, 3> source_nodes{-1, -1, -1};
+  /// The source's Thevenin equivalent as the grid file states it (the upstream network's
+  /// short-circuit impedance): the current the source injects into its bus's phase nodes is
+  /// source_y (E - V_source), with E the internal EMF phasors (not given: an operator knows the
+  /// impedance, not the upstream voltage; ac_mpc identifies E from the estimated state).
+  /// 3 x 3, row-major, S; all zero if the source is ideal or absent.
+  std::array<std::complex<double>, 9> source_y{};
   /// Per device (scenario order), the node of phase a, b, c it draws from (-1: not connected).
   std::vector<std::array<int, 3>> device_nodes;
 };
@@ -70,7 +76,7 @@ struct MeasurementChannel {
   enum class Kind : std::uint32_t {
     Voltage = 1,  ///< node voltage phasor, V (node)
     Current = 2,  ///< branch current phasor at one end, into the branch, A (branch, terminal)
-    Power = 3     ///< power drawn by the devices at one node, kW + j kvar, load convention (node)
+    Power = 3     ///< power drawn at one node (its devices and the grid file's loads there), kW + j kvar, load convention (node)
   };
   Kind kind = Kind::Voltage;
   std::string name;        ///< "pmu.B04.v.a", "pmu.B04.i.line.l3.a", "meter.B20.s.b"

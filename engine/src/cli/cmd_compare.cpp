@@ -54,13 +54,20 @@ void register_compare_command(CLI::App& app) {
       if (all.back().value("status", "") != "finished")
         fail("compare: " + f.string() + ": status is '" + all.back().value("status", "") + "'; expected a finished run", 2);
     }
-    std::printf("| run | scenario | controller | RMSE, kW | AEE, kWh | MAE, kW | factors (RMSE / AEE / MAE) | EV unmet, kWh | "
+    std::printf("| run | scenario | controller | RMSE, kW | AEE, kWh | MAE, kW | factors (RMSE / AEE / MAE) | EV unmet, kWh (open: short) | "
                 "V viol. (node-steps) | V min / max, pu | I viol. (line-steps) | max loading | solver failures | controller median / p99, ms |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t r = 0; r < dirs->size(); ++r) {
       const std::string& d = (*dirs)[r];
       const nlohmann::json& m = all[r];
       const auto& ct = m["controller"];
+      // EV energy unmet by the sessions that departed; the open ones' shortfall apart.
+      auto ev_cell = [&](const nlohmann::json& x) {
+        std::string s = fmt(num(x, {"ev", "unmet_kwh"}), "%.2f");
+        const double open = num(x, {"ev", "open"});
+        if (open > 0) s += " (" + fmt(open, "%.0f") + ": " + fmt(num(x, {"ev", "open_short_kwh"}), "%.1f") + ")";
+        return s;
+      };
       auto factor = [&](const char* k) {
         const double a = num(ct, {"tracking", k}), b = num(m, {"no_control", "tracking", k});
         return std::isnan(b) || !(a > 0) ? std::string("-") : fmt(b / a, "%.0fx");
@@ -70,7 +77,7 @@ void register_compare_command(CLI::App& app) {
                   m.value("controller_plugin", "").c_str(), fmt(num(ct, {"tracking", "rmse_kw"}), "%.3f").c_str(),
                   fmt(num(ct, {"tracking", "aee_kwh"}), "%.2f").c_str(), fmt(num(ct, {"tracking", "mae_kw"}), "%.2f").c_str(),
                   factor("rmse_kw").c_str(), factor("aee_kwh").c_str(), factor("mae_kw").c_str(),
-                  fmt(num(ct, {"ev", "unmet_kwh"}), "%.2f").c_str(), fmt(num(ct, {"grid", "voltage_violations"}), "%.0f").c_str(),
+                  ev_cell(ct).c_str(), fmt(num(ct, {"grid", "voltage_violations"}), "%.0f").c_str(),
                   fmt(num(ct, {"grid", "v_min_pu"}), "%.3f").c_str(), fmt(num(ct, {"grid", "v_max_pu"}), "%.3f").c_str(),
                   fmt(num(ct, {"grid", "current_violations"}), "%.0f").c_str(), fmt(num(ct, {"grid", "max_loading"}), "%.3f").c_str(),
                   fmt(num(ct, {"solver", "failures"}), "%.0f").c_str(), fmt(num(m, {"timing", "controller_median_ms"}), "%.4f").c_str(),

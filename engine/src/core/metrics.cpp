@@ -22,6 +22,7 @@ void MetricsObserver::on_start(const RunStart& s) {
   *this = MetricsObserver{};
   devices_.assign(s.devices.begin(), s.devices.end());
   period_s_ = s.scenario->dispatch_period_s;
+  run_end_s_ = s.scenario->start_s + 86400.0 * s.scenario->days;
   per_period_ = s.scenario->ctrl_per_period();
   const std::size_t n = devices_.size();
   e_device_.assign(n, 0.0);
@@ -131,9 +132,16 @@ void MetricsObserver::on_end(const RunEnd& e) {
   close_period();
   if (e.grid_model != nullptr) model_ = *e.grid_model;
   ev_sessions_ = static_cast<std::int64_t>(e.sessions.size());
-  ev_met_ = 0;
-  ev_unmet_kwh_ = 0;
+  ev_met_ = ev_open_ = 0;
+  ev_unmet_kwh_ = ev_open_short_kwh_ = 0;
   for (const SessionRecord& r : e.sessions) {
+    // A session that departs after the run's end is not judged: its EV may still reach its
+    // target before it leaves. What it lacks at the end is reported apart.
+    if (r.departure_s > run_end_s_ + 1e-6) {
+      ++ev_open_;
+      ev_open_short_kwh_ += r.unmet_kwh;
+      continue;
+    }
     ev_met_ += r.target_met ? 1 : 0;
     ev_unmet_kwh_ += r.unmet_kwh;
   }
@@ -169,7 +177,9 @@ nlohmann::ordered_json MetricsObserver::section() const {
                  {"losses_kwh", e_loss_},       {"network_loads_kwh", e_netload_},
                  {"balance_residual_kwh", e_gcp_ - e_dev - e_loss_ - e_netload_}};
   j["devices"] = dev;
-  j["ev"] = {{"sessions", ev_sessions_}, {"target_met", ev_met_}, {"unmet_kwh", ev_unmet_kwh_}};
+  j["ev"] = {{"sessions", ev_sessions_},          {"departed", ev_sessions_ - ev_open_},
+             {"target_met", ev_met_},              {"unmet_kwh", ev_unmet_kwh_},
+             {"open", ev_open_},                   {"open_short_kwh", ev_open_short_kwh_}};
   // "bess": every device of role Storage, whatever its plugin.
   double smin = kNaN, smax = kNaN, thr = 0;
   for (std::size_t i = 0; i < devices_.size(); ++i) {

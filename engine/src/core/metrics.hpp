@@ -83,8 +83,11 @@ class MetricsObserver final : public RunObserver {
   double est_p0_sq_ = 0, est_v_sq_ = 0, est_v_max_ = 0;
   std::int64_t est_p0_n_ = 0, est_v_n_ = 0;
   // EV sessions.
-  std::int64_t ev_sessions_ = 0, ev_met_ = 0;
-  double ev_unmet_kwh_ = 0;
+  // Sessions departing after the run's end (open) are not judged: target_met and unmet_kwh
+  // count the departed ones; open_short_kwh is what the open ones lack at the end.
+  double run_end_s_ = 0;
+  std::int64_t ev_sessions_ = 0, ev_met_ = 0, ev_open_ = 0;
+  double ev_unmet_kwh_ = 0, ev_open_short_kwh_ = 0;
 };
 
 }  // namespace evgrid

@@ -133,8 +133,11 @@ std::vector<std::vector<std::string>> metrics_table(const std::string& text) {
   row("tracking RMSE (control step), kW", "tracking_30s", "rmse_kw", "%.3f");
   row("tracking MAE (control step), kW", "tracking_30s", "mae_kw", "%.3f");
   row("EV sessions", "ev", "sessions", "%.0f");
-  row("EV sessions meeting their target", "ev", "target_met", "%.0f");
-  row("EV energy unmet, kWh", "ev", "unmet_kwh", "%.2f");
+  row("EV sessions departed in the run", "ev", "departed", "%.0f");
+  row("  of them meeting their target", "ev", "target_met", "%.0f");
+  row("  their energy unmet, kWh", "ev", "unmet_kwh", "%.2f");
+  row("EV sessions open at the end", "ev", "open", "%.0f");
+  row("  their energy short of target, kWh", "ev", "open_short_kwh", "%.2f");
   row("BESS SoC min", "bess", "soc_min", "%.3f");
   row("BESS SoC max", "bess", "soc_max", "%.3f");
   row("BESS throughput, kWh", "bess", "throughput_kwh", "%.1f");

@@ -23,6 +23,7 @@ NetworkModel build_network_model(const PowerFlow& pf, const std::vector<PortId>&
   for (const auto& b : a.branches)
     m.branches.push_back({b.name, b.from_bus, b.to_bus, b.terminals, b.n_from, b.from_nodes, b.to_nodes, b.y, b.rating_amps});
   for (std::size_t k = 0; k < 3 && k < a.source_nodes.size(); ++k) m.source_nodes[k] = a.source_nodes[k];
+  for (std::size_t k = 0; k < 9 && k < a.source_y.size(); ++k) m.source_y[k] = a.source_y[k];
   for (std::size_t d = 0; d < device_ports.size(); ++d) {
     std::array<int, 3> nodes{-1, -1, -1};
     const auto& pn = a.port_nodes.at(device_ports[d]);
@@ -86,10 +87,7 @@ std::vector<MeasurementChannel> meter_channels(const NetworkModel& m, const std:
   for (std::size_t k = 0; k < m.nodes.size(); ++k) {
     const auto& nd = m.nodes[k];
     if (!same_bus(nd.bus, name) || nd.number < 1 || nd.number > 3) continue;
-    bool device = false;
-    for (const auto& dn : m.device_nodes)
-      for (int x : dn) device = device || x == static_cast<int>(k);
-    if (!device) continue;
+    if (nd.zero_injection) continue;  // nothing draws power there
     MeasurementChannel ch;
     ch.kind = MeasurementChannel::Kind::Power;
     ch.name = "meter." + name + ".s." + phase(nd.number);
@@ -98,7 +96,7 @@ std::vector<MeasurementChannel> meter_channels(const NetworkModel& m, const std:
     ch.std_abs = s.std_abs;
     out.push_back(ch);
   }
-  if (out.empty()) throw Error("bus '" + bus + "' has no device; expected buses where devices draw power");
+  if (out.empty()) throw Error("bus '" + bus + "' has no device, no load and no source; expected buses where power is drawn (a meter reads the node's total)");
   return out;
 }
 

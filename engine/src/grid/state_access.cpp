@@ -100,6 +100,9 @@ AdmittanceModel admittance_model(const PowerFlow& pf) {
   }
   const auto& src = I.stamps[I.source_stamp];
   for (std::size_t k = 3; k < 6; ++k) m.source_nodes.push_back(src.nodes[k] < I.n ? src.nodes[k] : -1);
+  m.source_y.resize(9);
+  for (Eigen::Index r = 0; r < 3; ++r)
+    for (Eigen::Index c = 0; c < 3; ++c) m.source_y[static_cast<std::size_t>(r * 3 + c)] = src.y(r, c);
   m.has_load.assign(static_cast<std::size_t>(I.n), false);
   for (const auto& inj : I.injections) {
     if (inj.load < 0) continue;

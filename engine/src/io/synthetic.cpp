@@ -158,6 +158,17 @@ std::vector<EvSession> resample_sessions(const std::vector<EvSession>& rec, doub
   return out;
 }
 
+namespace {
+/// The on-board charger's phases: above 7.4 kW it is three-phase (one phase carries at most
+/// 32 A x 230 V), below 4.14 kW single-phase (three phases at the 6 A pilot minimum of IEC
+/// 61851-1 already draw 4.14 kW, so such an EV could never charge); in between the draw decides.
+int obc_phases(double kw, bool single) {
+  if (kw > 7.4 + 1e-9) return 3;
+  if (kw < 4.14) return 1;
+  return single ? 1 : 3;
+}
+}  // namespace
+
 std::vector<EvSession> synth_commuter_sessions(double start_s, int days, const CommuterOptions& o) {
   if (o.capacities_kwh.empty() || o.max_kw.empty()) throw Error("synth_commuter_sessions: empty capacity or power list");
   Rng rng(o.seed);
@@ -178,13 +189,14 @@ std::vector<EvSession> synth_commuter_sessions(double start_s, int days, const C
       s.soc_target = std::round(rng.uniform(o.target_min, o.target_max) * 1000.0) / 1000.0;
       s.capacity_kwh = o.capacities_kwh[rng.index(o.capacities_kwh.size())];
       s.max_kw = o.max_kw[rng.index(o.max_kw.size())];
-      s.ev_phases = rng.uniform() < o.single_phase_share ? 1 : 3;
+      s.ev_phases = obc_phases(s.max_kw, rng.uniform() < o.single_phase_share);
       today.push_back(s);
     }
     append_day(out, today, o.station);
   }
   return out;
 }
+
 
 std::vector<EvSession> synth_residential_sessions(double start_s, int days, const ResidentialOptions& o) {
   if (o.capacities_kwh.empty() || o.max_kw.empty()) throw Error("synth_residential_sessions: empty capacity or power list");
@@ -216,7 +228,7 @@ std::vector<EvSession> synth_residential_sessions(double start_s, int days, cons
     s.soc_target = std::max(s.soc_arrival, std::round(target * 1000.0) / 1000.0);
     s.capacity_kwh = cap;
     s.max_kw = kw;
-    s.ev_phases = single ? 1 : 3;
+    s.ev_phases = obc_phases(kw, single);
     today.push_back(s);
     append_day(out, today, o.station);
   }

@@ -12,7 +12,7 @@ namespace {
 
 // Column and row kinds for the keys (warm start across control steps).
 enum Kind : std::uint64_t {
-  kPc = 1, kPd, kQp, kQn, kEvP, kEvWear, kEvShort, kDispAbs, kFlat, kSlackUp, kSlackDown, kPortP, kPortQ, kBessDelta,
+  kPc = 1, kPd, kQp, kQn, kEvP, kEvWear, kEvShort, kDispAbs, kFlat, kSlackUp, kSlackDown, kPortP, kPortQ, kBessDelta, kP0, kQ0,
   kRowV = 32, kRowI, kRowGcp, kRowBessPoly, kRowBessSoc, kRowEvCap, kRowEvShort, kRowWearUp,
   kRowWearDown, kRowDispUp, kRowDispDown, kRowFlatUp, kRowFlatDown, kRowPortP, kRowPortQ, kRowBessDeltaC, kRowBessDeltaD, kRowBessSocLo,
   kRowStation,
@@ -133,7 +133,7 @@ class Builder {
 
 }  // namespace
 
-Formulation build_lp(const MpcInstance& x, bool relaxed) {
+Formulation build_lp(const MpcInstance& x, bool relaxed, const BuildOptions& opt) {
   Formulation f;
   LpProblem& lp = f.lp;
   Layout& L = f.layout;
@@ -205,6 +205,8 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
   // defined by an equality row, so that the grid rows see a handful of columns per step.
   L.port_p.assign(static_cast<std::size_t>(n) * Hs, -1);
   L.port_q.assign(static_cast<std::size_t>(n) * Hs, -1);
+  L.port_p_const.assign(static_cast<std::size_t>(n) * Hs, 0.0);
+  L.port_q_const.assign(static_cast<std::size_t>(n) * Hs, 0.0);
   // Fixed EV plug power per port and step (none after an EV's departure).
   std::vector<double> ev_const(static_cast<std::size_t>(n) * Hs, 0.0);
   {
@@ -249,6 +251,11 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
     }
   }
 
+  for (std::size_t q = 0; q < L.port_p_const.size(); ++q) {
+    L.port_p_const[q] = x.fixed_p[q] + ev_const[q];
+    L.port_q_const[q] = x.fixed_q[q];
+  }
+
   // --- Linear expression of a grid quantity a^T [p; q] at step j (a has 2 n entries).
   auto grid_expr = [&](const double* a, int j, Terms& t, double& constant) {
     for (int d = 0; d < n; ++d) {
@@ -274,7 +281,19 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
   L.p0_cols.assign(Hs, {});
   L.p0_coef.assign(Hs, {});
   std::vector<Terms> p0_terms(Hs);
-  for (int j = 0; j < H; ++j) {
+  if (opt.p0_variables) {
+    // The caller defines the GCP power (e.g. by the AC power-flow equations): free columns.
+    L.p0_var.assign(Hs, -1);
+    L.q0_var.assign(Hs, -1);
+    for (int j = 0; j < H; ++j) {
+      L.p0_var[j] = b.col(-kInfinity, kInfinity, 0.0, key(kP0, 0, k0 + j));
+      L.q0_var[j] = b.col(-kInfinity, kInfinity, 0.0, key(kQ0, 0, k0 + j));
+      p0_terms[j] = {{L.p0_var[j], 1.0}};
+      L.p0_cols[j] = {L.p0_var[j]};
+      L.p0_coef[j] = {1.0};
+    }
+  }
+  for (int j = 0; j < H && !opt.p0_variables; ++j) {
     double c = p0_b;
     grid_expr(p0_row.data(), j, p0_terms[j], c);
     L.p0_const[j] = c;
@@ -410,7 +429,7 @@ Formulation build_lp(const MpcInstance& x, bool relaxed) {
   }
 
   // --- Grid: voltages, line currents, GCP transformer polygon.
-  if (x.grid_valid) {
+  if (x.grid_valid && !opt.p0_variables) {
     for (int j = 0; j < H; ++j) {
       for (int r = 0; r < x.n_v; ++r) {
         Terms t;

@@ -21,6 +21,9 @@ struct Layout {
   std::vector<double> ev_fixed_p;   ///< per EV: its power when it has no variables
   // per port d, step j: [d * H + j]; the port's total controllable P / Q (-1: none)
   std::vector<int> port_p, port_q;
+  /// per port d, step j: the constant part of the port's total P / Q (forecasts, fixed plugs);
+  /// the total is port_*_const + the port_* column's value (if any).
+  std::vector<double> port_p_const, port_q_const;
   std::vector<int> ev_shortfall;    ///< per EV, -1 if no target term
   int disp_abs = -1;
   std::vector<int> slack;           ///< relaxed problem: the slack columns
@@ -28,6 +31,15 @@ struct Layout {
   std::vector<double> p0_const;
   std::vector<std::vector<int>> p0_cols;
   std::vector<std::vector<double>> p0_coef;
+  /// BuildOptions::p0_variables: the free GCP power columns per step (else empty).
+  std::vector<int> p0_var, q0_var;
+};
+
+struct BuildOptions {
+  /// The GCP power p0_j, q0_j of every step is a free column (Layout::p0_var, q0_var) that the
+  /// caller ties to the ports by its own (nonlinear) grid model; the LP then has no grid rows
+  /// (ac_mpc). false: p0 from the instance's linearized model (or the copper plate).
+  bool p0_variables = false;
 };
 
 struct Formulation {
@@ -45,7 +57,7 @@ struct Formulation {
 
 /// Builds the LP. relaxed = true adds penalised slack to every grid row (voltages, currents,
 /// GCP polygon).
-Formulation build_lp(const MpcInstance& inst, bool relaxed = false);
+Formulation build_lp(const MpcInstance& inst, bool relaxed = false, const BuildOptions& opt = {});
 
 /// The solution in physical terms.
 struct MpcSolution {

@@ -82,7 +82,7 @@ struct MeasurementSpec {
   /// PMUs: the voltage phasor of each phase of the bus and the current phasor of each phase of
   /// every branch end at the bus.
   std::vector<std::string> pmu_buses;
-  /// Power meters: the power drawn by the devices at each phase of the bus that has a device.
+  /// Power meters: the power drawn at each phase of the bus (its devices and grid-file loads).
   std::vector<std::string> power_buses;
   Instrument voltage, current, power;
   const Instrument& instrument(MeasurementChannel::Kind k) const {

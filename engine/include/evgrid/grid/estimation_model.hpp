@@ -31,8 +31,8 @@ struct ChannelAccuracy {
 std::vector<MeasurementChannel> pmu_channels(const NetworkModel& model, const std::string& bus, ChannelAccuracy voltage,
                                              ChannelAccuracy current);
 
-/// A power meter at `bus`: the power drawn by the devices at each phase node of the bus that has
-/// a device ("meter.BUS.s.a").
+/// A power meter at `bus`: the total power drawn at each phase node of the bus where something
+/// draws power (devices, the grid file's loads; "meter.BUS.s.a"). Throws if nothing does.
 std::vector<MeasurementChannel> meter_channels(const NetworkModel& model, const std::string& bus, ChannelAccuracy power);
 
 /// The value a channel measures at the node voltages v (V, NetworkModel order), without error:

@@ -262,6 +262,7 @@ struct AdmittanceModel {
   };
   std::vector<Branch> branches;
   std::vector<int> source_nodes;       ///< node ids of the source bus's phases a, b, c (-1 if absent)
+  std::vector<Complex> source_y;       ///< 3 x 3 short-circuit admittance of the source, row-major, S
   std::vector<bool> has_load;          ///< per node: a Load of the network draws there
   std::vector<std::vector<int>> port_nodes;  ///< per port: node id of each injection's a terminal
 };

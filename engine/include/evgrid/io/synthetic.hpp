@@ -76,7 +76,8 @@ std::vector<EvSession> resample_sessions(const std::vector<EvSession>& recorded,
 /// Commuters at a workplace station: weekdays only, arrival ~ N(arrival_h, sd), stay ~ N(stay_h,
 /// sd) clipped to [min_stay_h, max_stay_h], SoC at arrival ~ U[soc_min, soc_max], target ~
 /// U[target_min, target_max], capacity and max power drawn from the lists, ev_phases 1 with
-/// probability single_phase_share.
+/// probability single_phase_share where the charger's power allows both (4.14-7.4 kW; above:
+/// three-phase, below: single-phase).
 struct CommuterOptions {
   std::string station = "EVCS2";
   double sessions_per_weekday = 4.0;   ///< Poisson mean
@@ -97,7 +98,8 @@ std::vector<EvSession> synth_commuter_sessions(double start_s, int days, const C
 /// clamped to [arrival_min_h, arrival_max_h] local time, leaving the next morning ~
 /// N(departure_h, departure_sd_h) clamped to [departure_min_h, departure_max_h]; SoC at arrival
 /// U[soc_min, soc_max], target U[target_min, target_max], capacity and on-board charger power
-/// drawn from the lists, single-phase with probability single_phase_share. The statistics are
+/// drawn from the lists, single-phase with probability single_phase_share where the power allows
+/// both (4.14-7.4 kW; 11 kW is three-phase, 3.7 kW single-phase). The statistics are
 /// ASSUMED, of the shape home-charging trials report (an evening plug-in peak, overnight stays):
 /// docs/traces.md, "Residential sessions". Sessions are sorted and numbered per station.
 struct ResidentialOptions {
