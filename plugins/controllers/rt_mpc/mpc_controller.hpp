@@ -46,9 +46,12 @@ class MpcController {
   void compute(const ControllerInput& in, ControllerOutput& out);
   const StepReport& last() const { return last_; }
 
+  /// Writes the first step of a solution of `inst` as setpoints (clipped to the admissible
+  /// ranges, EV commands made realizable); used by ac_mpc for its own solutions too.
+  static void fill_from_solution(const MpcInstance& inst, const MpcSolution& s, const ControllerInput& in,
+                                 ControllerOutput& out);
+
  private:
-  void fill_from_solution(const MpcInstance& inst, const MpcSolution& s, const ControllerInput& in,
-                          ControllerOutput& out);
   void fill_previous(const ControllerInput& in, ControllerOutput& out);
   void remember(const ControllerOutput& out);
 

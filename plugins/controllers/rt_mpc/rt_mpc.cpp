@@ -3,77 +3,16 @@
 #include <evgrid/sdk.hpp>
 
 #include "mpc_controller.hpp"
+#include "mpc_params.hpp"
 
 namespace {
 
-namespace p = evgrid::param;
-using evgrid::rt_mpc::ControllerConfig;
+using evgrid::rt_mpc::config_from;
 using evgrid::rt_mpc::MpcController;
-
-ControllerConfig config_from(const evgrid::ParamSet& ps) {
-  ControllerConfig c;
-  c.backend = ps.string("backend");
-  c.record_dir = ps.string("record_dir");
-  c.instance.polygon_sides = static_cast<int>(ps.integer("polygon_sides"));
-  const std::string controlled = ps.string("controlled");
-  c.instance.control_bess = controlled != "evcs";
-  c.instance.control_evcs = controlled != "bess";
-  c.instance.ignore_grid = ps.string("grid") == "ignore";
-  c.instance.i_margin = ps.number("i_margin");
-  c.instance.v_margin_pu = ps.number("v_margin_pu");
-  auto& w = c.instance.w;
-  w.disp = ps.number("w_disp");
-  w.ev_soc = ps.number("w_ev_soc");
-  w.ev_wear = ps.number("w_ev_wear");
-  w.bess = ps.number("w_bess");
-  w.bess_q = ps.number("w_bess_q");
-  w.flat = ps.number("w_flat");
-  w.ev_prio = ps.number("w_ev_prio");
-  w.slack_v = ps.number("w_slack_v");
-  w.slack_i = ps.number("w_slack_i");
-  w.slack_s = ps.number("w_slack_s");
-  return c;
-}
 
 class RtMpc final : public evgrid::Controller {
  public:
-  static std::vector<evgrid::ParamSpec> parameters() {
-    return {
-        p::string("backend", "ipopt", "ipopt|clp",
-                  "LP solver: ipopt (interior point, the paper's) or clp (dual simplex, warm-started)."),
-        p::string("grid", "linearized", "linearized|ignore",
-                  "linearized: voltage, line-current and GCP S_max constraints from the linearized grid model; ignore: none "
-                  "(the same MPC, grid-unaware; the GCP power is still predicted with the model's losses)."),
-        p::number("i_margin", "1", 0.02, 0.0, 0.5,
-                  "Line currents are kept below (1 - i_margin) x ampacity (model and estimation errors)."),
-        p::number("v_margin_pu", "pu", 0.002, 0.0, 0.05, "Voltages are kept this far inside [v_min, v_max]."),
-        p::string("controlled", "bess+evcs", "bess+evcs|bess|evcs",
-                  "Device roles the MPC sets: bess+evcs = every storage and EV-charging device (the paper's "
-                  "days 1 and 2), bess = storage only (its four-day run: EVs charge as they request, forecast by "
-                  "persistence or a forecaster of the station) or evcs = EV charging only; whatever their plugin."),
-        p::number("w_disp", "1/kWh", 100.0, 0.0, 1e9,
-                  "Weight of |dispatch energy error of the period| (incurred + anticipated), f_disp."),
-        p::number("w_ev_soc", "1", 1.0, 0.0, 1e9,
-                  "Weight of the EV SoC-target shortfall term (multiplies 3600/(dt L_i) per plug)."),
-        p::number("w_ev_wear", "1/kW", 1e-3, 0.0, 1e9,
-                  "Weight of the EV battery-wear term sum |p_j - p_{j-1}| (times 1/(H L_i))."),
-        p::number("w_bess", "1/kW", 1e-6, 0.0, 1e9,
-                  "Weight of the BESS usage term sum_j |p_j| (kept below the EV charging reward w_ev_prio x priority)."),
-        p::number("w_bess_q", "1/kvar", 1e-4, 0.0, 1e9,
-                  "Weight of sum_j |q_j| of the BESS (tie-break for the otherwise free q; not in the paper)."),
-        p::number("w_flat", "1/kWh", 0.1, 0.0, 1e9,
-                  "Weight of the per-step deviation of p0 from the even correction (tie-break; 0 = paper)."),
-        p::number("w_ev_prio", "1/kW", 1e-4, 0.0, 1e9,
-                  "Reward of EV charging times the plug's priority (tie-break between plugs; 0 = paper)."),
-        p::number("w_slack_v", "1/pu", 1e5, 0.0, 1e12, "Relaxed problem: cost of a voltage-limit violation."),
-        p::number("w_slack_i", "1/A", 1e3, 0.0, 1e12, "Relaxed problem: cost of a line-current violation."),
-        p::number("w_slack_s", "1/kVA", 1e3, 0.0, 1e12, "Relaxed problem: cost of a GCP transformer violation."),
-        p::integer("polygon_sides", "1", 16, 4, 256,
-                   "Sides of the polygons that replace the BESS and GCP P-Q circles (inscribed)."),
-        p::string("record_dir", "", "",
-                  "Folder to write every step's MPC instance to (for replay in tests); empty = none."),
-    };
-  }
+  static std::vector<evgrid::ParamSpec> parameters() { return evgrid::rt_mpc::mpc_parameters(); }
 
   explicit RtMpc(const evgrid::ParamSet& ps) : mpc_(config_from(ps)) {}
 
