@@ -19,7 +19,7 @@ foreach(bad bad_api_version bad_struct_size no_entry)
 endforeach()
 
 evgrid_add_test(evgrid_integration_tests
-  SOURCES plugin_host_test.cpp scenario_errors_test.cpp run_test.cpp ell_test.cpp overrides_test.cpp
+  SOURCES plugin_host_test.cpp scenario_errors_test.cpp run_test.cpp ell_test.cpp overrides_test.cpp congested_test.cpp
   LIBS evgrid nlohmann_json::nlohmann_json
   LABELS integration)
 target_compile_definitions(evgrid_integration_tests PRIVATE

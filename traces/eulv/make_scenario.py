@@ -2,8 +2,8 @@
 """Writes scenarios/eulv-evening.toml and traces/eulv/forecast.toml (the day-ahead forecast run)
 from the IEEE European LV feeder's load list (grids/european_lv/Loads.txt).
 
-Placement (assumed, see traces/eulv/README.md): a home charger at every third household
-(loads 1, 4, ..., 52), alternating 11 kW three-phase, 7.4 kW and 3.7 kW single-phase on the
+Placement (assumed, see traces/eulv/README.md): a home charger at every second household
+(loads 1, 3, ..., 55: 28 chargers, half the households: a high-adoption street), in turn 7.4 kW single-phase, 11 kW three-phase and 3.7 kW single-phase on the
 household's own phase; 4 kWp rooftop PV at every fifth household (loads 2, 7, ..., 52); a
 30 kW / 60 kWh community battery at bus 556 (three-phase, in the feeder's weakest area) and a
 5 kW / 10 kWh home battery at load 47's home (PV there).
@@ -21,12 +21,12 @@ for line in (root / "grids/european_lv/Loads.txt").read_text().splitlines():
 if len(loads) != 55:
     sys.exit(f"expected 55 loads in Loads.txt, found {len(loads)}")
 
-KINDS = [(11.0, 3), (7.4, 1), (3.7, 1)]
+KINDS = [(7.4, 1), (11.0, 3), (3.7, 1)]
 
 
 def devices(forecast: bool) -> str:
     out = []
-    for n, idx in enumerate(range(0, 54, 3)):
+    for n, idx in enumerate(range(0, 55, 2)):
         name, bus, ph = loads[idx]
         kw, nph = KINDS[n % 3]
         phases = "abc" if nph == 3 else ph

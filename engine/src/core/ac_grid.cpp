@@ -191,20 +191,10 @@ class AcGrid final : public GridBackend {
   void add_channel_values(std::span<std::complex<double>> sums) const override {
     if (channels_.empty()) return;  // every physics step: nothing to copy without instruments
     node_voltages(v_scratch_);
-    for (std::size_t c = 0; c < channels_.size(); ++c) {
-      const MeasurementChannel& ch = channels_[c];
-      if (ch.kind != MeasurementChannel::Kind::Power) {
-        sums[c] += grid::channel_value(model_, ch, v_scratch_);
-        continue;
-      }
-      // A meter measures the devices' power at its node: the ports' set powers there.
-      std::complex<double> sum{};
-      for (std::size_t d = 0; d < ports_.size(); ++d)
-        for (std::size_t k = 0; k < ports_[d].phases.size(); ++k)
-          if (model_.device_nodes[d][static_cast<std::size_t>(ports_[d].phases[k])] == ch.node)
-            sum += std::complex<double>(ports_[d].p[k], ports_[d].q[k]);
-      sums[c] += sum;
-    }
+    // Every channel from the node voltages (grid::channel_value): a meter reads the total power
+    // drawn at its node, the devices' and the grid file's loads' there (a household's smart
+    // meter), to the load flow's tolerance.
+    for (std::size_t c = 0; c < channels_.size(); ++c) sums[c] += grid::channel_value(model_, channels_[c], v_scratch_);
   }
 
   void node_voltages(std::vector<std::complex<double>>& v) const override { v = pf_->node_voltages(); }

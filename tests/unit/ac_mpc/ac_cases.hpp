@@ -12,6 +12,7 @@
 #include <evgrid/grid/estimation_model.hpp>
 #include <evgrid/grid/load_network.hpp>
 #include <evgrid/grid/power_flow.hpp>
+#include <evgrid/grid/sensitivities.hpp>
 #include <evgrid/sdk.hpp>
 
 namespace evgrid::ac_cases {
@@ -58,6 +59,39 @@ inline void fill_limits(const NetworkModel& model, double v_min_pu, double v_max
     lin.v_min_pu.push_back(v_min_pu);
     lin.v_max_pu.push_back(v_max_pu);
   }
+}
+
+/// The linearized grid model at the case's load-flow solution, as the engine builds it for
+/// rt_mpc (engine/src/core/ac_grid.cpp): rows of every bus phase and branch phase, limits
+/// [v_min, v_max], ampacities from the network model.
+inline void linearize(Case& c, const NetworkModel& model, double v_min_pu, double v_max_pu, evgrid::LinearGridModel& m) {
+  const g::LinearGridModel lg = g::compute_sensitivities(*c.pf, c.ports);
+  m = evgrid::LinearGridModel{};
+  for (const auto& r : lg.voltage_rows) m.v_rows.push_back(r.bus + "." + static_cast<char>('a' + r.node - 1));
+  m.v_min_pu.assign(m.v_rows.size(), v_min_pu);
+  m.v_max_pu.assign(m.v_rows.size(), v_max_pu);
+  for (const auto& r : lg.current_rows) {
+    m.i_rows.push_back(r.branch + "." + static_cast<char>('a' + r.node - 1));
+    double rating = 0;
+    for (const auto& b : model.branches)
+      if (b.name == r.branch) rating = b.rating_a;
+    m.i_max_a.push_back(rating);
+  }
+  auto copy = [](const Eigen::MatrixXd& a, std::vector<double>& out) {
+    out.resize(static_cast<std::size_t>(a.size()));
+    for (Eigen::Index r = 0; r < a.rows(); ++r)
+      for (Eigen::Index k = 0; k < a.cols(); ++k) out[static_cast<std::size_t>(r * a.cols() + k)] = a(r, k);
+  };
+  copy(lg.a_v, m.A_v);
+  m.b_v.assign(lg.b_v.data(), lg.b_v.data() + lg.b_v.size());
+  copy(lg.a_i, m.A_i);
+  m.b_i.assign(lg.b_i.data(), lg.b_i.data() + lg.b_i.size());
+  copy(lg.a_0, m.A_0);
+  m.b_0.assign(lg.b_0.data(), lg.b_0.data() + lg.b_0.size());
+  m.x0.assign(lg.x0.data(), lg.x0.data() + lg.x0.size());
+  for (std::size_t d = 0; d < c.ports.size(); ++d) m.ports.push_back("port" + std::to_string(d));
+  m.s_max_kva = 800;
+  m.valid = true;
 }
 
 inline evgrid::PointStatus battery(double kw, double kwh, double soc) {
