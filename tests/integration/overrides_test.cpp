@@ -62,7 +62,7 @@ TEST(Overrides, SetValuesAreTypedAsTheScenarioWouldBe) {
   evgrid::Scenario sc = evgrid::load_scenario(
       kDay1, set({"controller.backend=ipopt", "controller.w_bess=1e-5", "devices.bess1.capacity_kwh=500",
                   "devices.bess1.bus=B05", "clock.physics_step_s=10", "output.lcm_log=false",
-                  "counterfactual.enabled=false", "grid.v_min_pu=0.9"}));
+                  "counterfactual.enabled=false", "grid.v_min_pu=0.9", "clock.forecast_horizon_s=900"}));
   EXPECT_EQ(sc.controller.params.string("backend"), "ipopt");
   EXPECT_DOUBLE_EQ(sc.controller.params.number("w_bess"), 1e-5);
   EXPECT_DOUBLE_EQ(sc.devices[0].ref.params.number("capacity_kwh"), 500.0);
@@ -71,6 +71,8 @@ TEST(Overrides, SetValuesAreTypedAsTheScenarioWouldBe) {
   EXPECT_FALSE(sc.output.lcm_log);
   EXPECT_FALSE(sc.counterfactual.enabled);
   EXPECT_DOUBLE_EQ(sc.grid.v_min_pu, 0.9);
+  EXPECT_DOUBLE_EQ(sc.forecast_horizon_s, 900.0);
+  EXPECT_NE(sc.resolved_toml.find("forecast_horizon_s = 900"), std::string::npos) << sc.resolved_toml;
   // Text that a string key expects is a string, even when it reads as a TOML integer.
   EXPECT_EQ(evgrid::load_scenario(kDay1, set({"devices.bess1.bus=650"})).devices[0].bus, "650");
   EXPECT_EQ(evgrid::load_scenario(kDay1, set({"controller.backend=\"ipopt\""})).controller.params.string("backend"), "ipopt");
@@ -92,6 +94,9 @@ TEST(Overrides, BadSetValuesNameTheArgument) {
            {"devices.evcs1.plugs[0].p_max_kw=1", "array elements cannot be set"},
            {"traces.office_a.file=nowhere.csv", "--set traces.office_a.file=nowhere.csv: traces.office_a.file = \"nowhere.csv\": file not found"},
            {"clock.control_step_s=31", "--set clock.control_step_s=31: clock: control_step_s = 31 is not a whole multiple"},
+           {"clock.forecast_horizon_s=45",
+            "--set clock.forecast_horizon_s=45: clock: forecast_horizon_s = 45 is not a whole multiple of control_step_s = 30"},
+           {"clock.forecast_horizon_s=-30", "--set clock.forecast_horizon_s=-30: clock.forecast_horizon_s = -30: out of range"},
            {"devices.bess1.soc_init=0.95", "--set devices.bess1.soc_init=0.95: devices.bess1 (plugin bess): soc_init: must be inside"},
        }) {
     const std::string msg = error_of(kDay1, set({c.kv}));
@@ -131,7 +136,7 @@ TEST(ResolvedScenario, HoldsEveryDefaultAndLoadsAgainToItself) {
     fs::remove_all(d);
   }
   evgrid::Scenario sc = evgrid::load_scenario(kSrc / "scenarios/default.toml");
-  for (const char* want : {"v_min_pu = 0.95", "v_max_pu = 1.05", "lcm_log = true", "record_every = 1",
+  for (const char* want : {"v_min_pu = 0.95", "v_max_pu = 1.05", "lcm_log = true", "record_every = 1", "forecast_horizon_s = 0",
                            "[counterfactual]", "controller = 'uncontrolled'", "enabled = true", "time_column = 'time'",
                            "phases = 'abc'", "days = 1", "seed = 1"}) {
     EXPECT_NE(sc.resolved_toml.find(want), std::string::npos) << want << "\n" << sc.resolved_toml;

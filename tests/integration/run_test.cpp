@@ -491,6 +491,33 @@ TEST(Run, ThePapersNoControlRemovesTheStorageFromTheControlledRun) {
   EXPECT_FALSE(metrics(out).contains("no_control_paper"));
 }
 
+// [clock] forecast_horizon_s: every step's forecasts reach max(the rest of the period, the key),
+// also past the run's end at its last steps (the oracle holds the run's last step there); by
+// default exactly to the period's end.
+TEST(Run, ForecastsReachTheForecastHorizonAlsoPastTheRunsEnd) {
+  struct Lengths final : evgrid::RunObserver {
+    std::vector<std::pair<int, std::size_t>> seen;  // step_in_period, forecast values
+    void on_control_step(const evgrid::ControlStepRecord& r) override {
+      seen.emplace_back(r.step_in_period, r.forecasts.empty() ? 0u : r.forecasts[0].p_kw.size());
+    }
+  };
+  for (const int horizon : {0, 900}) {
+    evgrid::ScenarioOverrides o;
+    o.set = {"clock.forecast_horizon_s=" + std::to_string(horizon), "forecasters.office_forecast.plugin=oracle"};
+    evgrid::Simulation sim(evgrid::load_scenario(kSrc / "scenarios/default.toml", o));
+    Lengths lengths;
+    sim.add_observer(&lengths);
+    evgrid::RunOptions ro;
+    ro.write_outputs = false;
+    ro.no_control_counterfactual = false;
+    ASSERT_NO_THROW(sim.run(ro)) << "forecast_horizon_s " << horizon;
+    ASSERT_EQ(lengths.seen.size(), 2880u);
+    for (const auto& [step, n] : lengths.seen) {
+      ASSERT_EQ(n, horizon == 0 ? static_cast<std::size_t>(10 - step) : 30u) << "forecast_horizon_s " << horizon;
+    }
+  }
+}
+
 TEST(Run, SetpointsReachTheDevicesAfterTheActuationLatency) {
   // test_setpoint asks 5 kW of the lossless test battery from the first step; with a latency
   // of 2 s the first 5-s physics step has 3 s of it: 3 kW on average, then 5 kW.

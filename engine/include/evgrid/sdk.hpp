@@ -68,6 +68,12 @@ struct RunInfo {
   /// evgrid/network_model.hpp. Valid for the whole run.
   const NetworkModel* network = nullptr;
   std::span<const MeasurementChannel> channels;
+  /// How far the forecasts reach ([clock] forecast_horizon_s, s): 0 = to the end of the current
+  /// dispatch period (ControllerInput::forecasts then has steps_per_period - step_in_period
+  /// values); > 0 = over max(the rest of the period, forecast_horizon_s), in whole control
+  /// steps, so a controller can check at init what it will get. Kept last, so that the layout
+  /// before it is that of the SDK without it.
+  double forecast_horizon_s = 0.0;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -244,7 +250,11 @@ class Estimator {
 struct ForecastRequest {
   double t0_s = 0.0;             ///< start of the horizon (the current control step)
   double dt_s = 30.0;            ///< control step
-  int steps = 10;                ///< number of values wanted
+  /// Number of values wanted: to the end of the dispatch period, or over [clock]
+  /// forecast_horizon_s (RunInfo::forecast_horizon_s) if that is longer. The horizon may reach
+  /// beyond the day, the forecaster's traces and the run's end; a forecaster fills every value
+  /// all the same and documents what it gives there.
+  int steps = 10;
   const Measurements* measured = nullptr;  ///< the latest measurements
   int device_index = -1;         ///< which device (scenario order) this forecaster targets
   /// That device, for perfect foresight only (evgrid::capability<IPreview>): the `oracle`
@@ -294,7 +304,9 @@ struct ControllerInput {
   const GridState* grid = nullptr;  ///< estimated state (from the estimator)
   std::span<const DeviceDescription> devices;            ///< scenario order
   std::span<const std::vector<PointStatus>> status;      ///< per device, per control point
-  std::span<const Forecast> forecasts;                   ///< one per scenario forecaster
+  /// One per scenario forecaster, ForecastRequest::steps values from t_s (to the end of the
+  /// period, or over RunInfo::forecast_horizon_s if that is longer).
+  std::span<const Forecast> forecasts;
   /// The linearized grid model at the estimated operating point (never null; see
   /// evgrid/linear_grid_model.hpp; `valid` is false if it could not be built this step).
   const LinearGridModel* grid_model = nullptr;

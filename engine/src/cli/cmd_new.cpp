@@ -275,8 +275,9 @@ constexpr const char* kForecasterCpp = R"TEMPLATE(// Forecaster plugin `@name@` 
 //
 // A forecaster belongs to one device (its `device = "..."` key in the scenario). Every control
 // step the host calls forecast() with the latest measurements and the horizon: req.steps values,
-// one per control step of req.dt_s seconds from req.t0_s to the end of the dispatch period. The
-// forecast is the smoothed level
+// one per control step of req.dt_s seconds from req.t0_s to the end of the dispatch period (or
+// over [clock] forecast_horizon_s if that is longer: the horizon may reach past the day and the
+// run). The forecast is the smoothed level
 //     level = alpha * latest + (1 - alpha) * level
 // of the device's measured power (evgrid::latest_power: the sum over its control points, load
 // convention), for every step of the horizon. alpha = 1 is plain persistence.

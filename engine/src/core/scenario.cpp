@@ -19,6 +19,12 @@ std::int64_t Scenario::control_steps() const {
   return static_cast<std::int64_t>(std::llround(days * 86400.0 / dt_ctrl_s));
 }
 
+int Scenario::forecast_steps(int step_in_period) const {
+  const int to_period_end = ctrl_per_period() - step_in_period;
+  if (!(forecast_horizon_s > 0.0)) return to_period_end;
+  return std::max(to_period_end, static_cast<int>(std::ceil(forecast_horizon_s / dt_ctrl_s - 1e-9)));
+}
+
 namespace {
 
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
@@ -647,11 +653,12 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   toml::table empty_table;
   const toml::table* clock = &empty_table;
   if (root.get("clock")) clock = &r.table(root, "clock", "the scenario");
-  r.check_keys(*clock, "[clock]", {"physics_step_s", "control_step_s", "dispatch_period_s"});
-  double d5 = 5, d30 = 30, d300 = 300;
+  r.check_keys(*clock, "[clock]", {"physics_step_s", "control_step_s", "dispatch_period_s", "forecast_horizon_s"});
+  double d5 = 5, d30 = 30, d300 = 300, d0 = 0;
   sc.dt_phys_s = r.number(*clock, "physics_step_s", "clock", &d5, 0.1, 60);
   sc.dt_ctrl_s = r.number(*clock, "control_step_s", "clock", &d30, 1, 3600);
   sc.dispatch_period_s = r.number(*clock, "dispatch_period_s", "clock", &d300, 1, 86400);
+  sc.forecast_horizon_s = r.number(*clock, "forecast_horizon_s", "clock", &d0, 0, 86400);
   auto multiple = [](double a, double b) {
     double q = a / b;
     return q >= 1 && std::fabs(q - std::round(q)) < 1e-9;
@@ -675,11 +682,17 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
     clock_fail("dispatch_period_s", "clock: dispatch_period_s = " + fmt_num(sc.dispatch_period_s) +
                            " does not divide a day (86400 s) evenly; expected e.g. 300");
   }
+  if (sc.forecast_horizon_s > 0 && !multiple(sc.forecast_horizon_s, sc.dt_ctrl_s)) {
+    clock_fail("forecast_horizon_s", "clock: forecast_horizon_s = " + fmt_num(sc.forecast_horizon_s) +
+                           " is not a whole multiple of control_step_s = " + fmt_num(sc.dt_ctrl_s) +
+                           "; expected 0 (to the end of the dispatch period) or forecast_horizon_s = n x control_step_s");
+  }
   {
     toml::table c;
     c.insert("physics_step_s", sc.dt_phys_s);
     c.insert("control_step_s", sc.dt_ctrl_s);
     c.insert("dispatch_period_s", sc.dispatch_period_s);
+    c.insert("forecast_horizon_s", sc.forecast_horizon_s);
     resolved.insert_or_assign("clock", c);
   }
 

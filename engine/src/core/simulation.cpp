@@ -370,12 +370,14 @@ void Simulation::Impl::control_step() {
     gcp_period.push_back(estimate.gcp_p_kw);
   }
 
-  // 4. forecasts, to the end of the dispatch period
+  // 4. forecasts, to the end of the dispatch period (or over [clock] forecast_horizon_s if that
+  // reaches further)
+  const int forecast_steps = sc.forecast_steps(step_in_period);
   for (std::size_t f = 0; f < forecasters.size(); ++f) {
     ForecastRequest req;
     req.t0_s = t;
     req.dt_s = sc.dt_ctrl_s;
-    req.steps = per_period - step_in_period;
+    req.steps = forecast_steps;
     req.measured = &meas;
     req.device_index = sc.forecasters[f].device_index;
     req.device = devices[static_cast<std::size_t>(req.device_index)].get();
@@ -664,6 +666,7 @@ RunInfo run_info_of(const Scenario& sc) {
   r.dt_phys_s = sc.dt_phys_s;
   r.dt_ctrl_s = sc.dt_ctrl_s;
   r.dispatch_period_s = sc.dispatch_period_s;
+  r.forecast_horizon_s = sc.forecast_horizon_s;
   return r;
 }
 

@@ -3,6 +3,12 @@
 // dispatch period, e.g. the per-device columns `evgrid plan` writes beside the plan) is
 // up-sampled to the control step by linear interpolation between the periods' centres, and the
 // first step of the horizon is replaced by the latest measurement (persistence).
+//
+// Beyond the trace: a horizon that reaches past the centre of the trace's last period (past the
+// end of the planned day, or of the run, with [clock] forecast_horizon_s) gets that last
+// period's value, held; one that starts before the first centre gets the first period's value.
+// A day-ahead forecast says nothing about the time after it, and holding its last value is the
+// forecast's own persistence; it is never extrapolated.
 #include <evgrid/io/timeseries.hpp>
 #include <evgrid/sdk.hpp>
 
@@ -15,7 +21,8 @@ class DayaheadPersistence final : public evgrid::Forecaster {
   static std::vector<evgrid::ParamSpec> parameters() {
     namespace p = evgrid::param;
     return {
-        p::trace("trace", "The day-ahead forecast: one row per dispatch period, stamped with its start, with the period's mean power."),
+        p::trace("trace", "The day-ahead forecast: one row per dispatch period, stamped with its start, with the period's mean power; "
+                          "beyond its last period the last value is held."),
         p::string("p_column", "", "", "Column of the active power forecast, kW; \"\" = \"<device>.p_kw\"."),
         p::string("q_column", "", "", "Column of the reactive power forecast, kvar; \"\" = \"<device>.q_kvar\" if present, else 0."),
         p::boolean("replace_first", true, "Replace the first step by the latest measurement (persistence)."),
@@ -50,7 +57,8 @@ class DayaheadPersistence final : public evgrid::Forecaster {
     if (!(period_ > 0)) ps_.fail("trace", "the day-ahead forecast needs at least two rows");
   }
 
-  /// Linear interpolation between the periods' centres, held beyond the first and last centre.
+  /// Linear interpolation between the periods' centres, held beyond the first and last centre
+  /// (also beyond the trace's end: the last period's value).
   double at(std::size_t col, double t) const {
     const double c = std::clamp(t - 0.5 * period_, ts_->first_time(), ts_->last_time());
     return ts_->value_at(col, c);

@@ -1,7 +1,9 @@
 // Forecaster plugin `ev_sessions`: a charging station's demand from what its users declared at
 // arrival. Each connected EV is expected to draw the energy it still needs to reach its declared
 // target, spread evenly until its declared departure (at most its present admissible power);
-// the forecast is the sum over the plugs, zero after each departure.
+// the forecast is the sum over the plugs, zero after each departure. A horizon of any length
+// ([clock] forecast_horizon_s; beyond the day or the run) is filled the same way: only the
+// connected EVs' declarations enter, so EVs that arrive later are not in it.
 #include <evgrid/sdk.hpp>
 
 #include <algorithm>

@@ -2,7 +2,9 @@
 // series per weekday / weekend profile plus a temperature term; `evgrid calibrate load`,
 // docs/calibration.md), at each control interval's centre in local time, with the latest
 // measured air temperature held over the horizon; the first step is replaced by the latest
-// measurement (persistence).
+// measurement (persistence). The model is defined at any time, so a horizon beyond the day or
+// the run ([clock] forecast_horizon_s) gets the model's values there (the next day's day type
+// after midnight), with the same held temperature; no trace is read beyond the current step.
 #include <evgrid/calib/load_model.hpp>
 #include <evgrid/io/timeseries.hpp>
 #include <evgrid/sdk.hpp>

@@ -1,4 +1,5 @@
-// Forecaster plugin `persistence`: the device's latest measured power, held over the horizon.
+// Forecaster plugin `persistence`: the device's latest measured power, held over the horizon
+// (whatever its length: beyond the dispatch period, the day and the run alike).
 #include <evgrid/sdk.hpp>
 
 namespace {

@@ -1,7 +1,9 @@
 // Forecaster plugin `pv_model`: a PV plant's power from the measured GHI and air temperature
 // through the PV model (evgrid/models/pv.hpp), with persistence: the clear-sky index measured
 // over the last control step (GHI / Ineichen clear-sky GHI) and the last air temperature are
-// held over the horizon, and the first step is replaced by the latest measured power.
+// held over the horizon, and the first step is replaced by the latest measured power. Only the
+// current step's measurements are read, so a horizon of any length (beyond the day or the run,
+// [clock] forecast_horizon_s) is the clear-sky model times the held index: 0 after sunset.
 #include <evgrid/io/timeseries.hpp>
 #include <evgrid/models/pv.hpp>
 #include <evgrid/models/pv_params.hpp>

@@ -83,6 +83,121 @@ TEST(DayaheadPersistence, AMissingColumnNamesIt) {
   }
 }
 
+// A horizon beyond the day-ahead trace ([clock] forecast_horizon_s at the day's or the run's
+// end): the last period's value, held; never an extrapolation.
+TEST(DayaheadPersistence, BeyondTheTraceItHoldsTheLastPeriodsValue) {
+  Store st;
+  st.series.emplace("da", io::TimeSeries({kT0, kT0 + 300, kT0 + 600, kT0 + 900}, {"dev.p_kw"}, {{10, 20, 40, 25}}));
+  auto f = make<Forecaster>(PluginKind::Forecaster, "dayahead_persistence", "trace = \"da\"\nreplace_first = false\n");
+  f->init(run_info(st), DeviceDescription{"dev", DeviceRole::Load, "load", "", "abc"});
+  Measurements m;
+  m.devices = {{PointStatus{}}};
+  ForecastRequest req;
+  req.t0_s = kT0 + 900;  // the trace's last period; 40 steps = 1200 s, 900 s past its end
+  req.dt_s = 30;
+  req.steps = 40;
+  req.measured = &m;
+  req.device_index = 0;
+  Forecast out;
+  f->forecast(req, out);
+  ASSERT_EQ(out.p_kw.size(), 40u);
+  EXPECT_DOUBLE_EQ(out.p_kw[0], 40.0 + (25.0 - 40.0) * (915.0 - 750.0) / 300.0);  // before the last centre
+  for (std::size_t i = 5; i < 40; ++i) EXPECT_EQ(out.p_kw[i], 25.0) << "step " << i;
+}
+
+// At the run's last steps a long horizon reaches past the run's end, where the device's trace
+// (extrapolation "error") has no samples: the oracle previews up to the end and holds the last
+// step, instead of failing the run.
+TEST(Oracle, BeyondTheRunsEndItHoldsTheRunsLastStep) {
+  Store st;
+  st.series.emplace("load", io::TimeSeries({kT0, kT0 + 86400}, {"p_kw"}, {{0.0, 86.4}}));
+  RunInfo ri = run_info(st);  // one day from kT0
+  auto dev = make<Device>(PluginKind::Device, "load", "trace = \"load\"\n");
+  dev->init(ri, DeviceDescription{"office", DeviceRole::Load, "load", "", "abc"});
+  auto f = make<Forecaster>(PluginKind::Forecaster, "oracle", "");
+  f->init(ri, DeviceDescription{"office", DeviceRole::Load, "load", "", "abc"});
+  Measurements m;
+  m.devices = {dev->status(kT0)};
+  ForecastRequest req;
+  req.t0_s = kT0 + 86400 - 300;  // 10 steps before the end, 30 asked
+  req.dt_s = 30;
+  req.steps = 30;
+  req.measured = &m;
+  req.device_index = 0;
+  req.device = dev.get();
+  Forecast out;
+  ASSERT_NO_THROW(f->forecast(req, out));
+  ASSERT_EQ(out.p_kw.size(), 30u);
+  for (std::size_t i = 0; i < 10; ++i) {
+    const double mid_s = 86400 - 300 + 30.0 * static_cast<double>(i) + 15.0;
+    EXPECT_NEAR(out.p_kw[i], 86.4 * mid_s / 86400, 1e-9) << "step " << i;
+  }
+  for (std::size_t i = 10; i < 30; ++i) EXPECT_EQ(out.p_kw[i], out.p_kw[9]) << "step " << i;
+}
+
+// The other forecasters need nothing beyond the current step: a horizon of an hour from 23:55 on
+// the run's last day is filled with finite values (their models there, or persistence).
+TEST(Forecasters, AHorizonBeyondTheDayAndTheRunIsFilled) {
+  const double lat = 46.518, lon = 6.565, alt = 400;
+  models::SolarOptions so;
+  so.pressure_hpa = models::pressure_from_altitude_hpa(alt);
+  std::vector<double> t, g, ta;
+  for (double x = kT0; x <= kT0 + 86400; x += 60) {
+    const auto sp = models::solar_position(x, lat, lon, so);
+    t.push_back(x);
+    g.push_back(models::ineichen_ghi(sp.apparent_zenith_deg, sp.dni_extra_wm2, alt, 3.0));
+    ta.push_back(15.0);
+  }
+  Store st;
+  st.series.emplace("w", io::TimeSeries(t, {"ghi_wm2", "temp_air_c"}, {g, ta}));
+  RunInfo ri = run_info(st);
+  ri.utc_offset_min = 120;
+  PointStatus ev;  // an EV declared to leave after the run's end
+  ev.connected = true;
+  ev.soc = 0.5;
+  ev.soc_target = 0.9;
+  ev.energy_capacity_kwh = 40;
+  ev.charge_efficiency = 1.0;
+  ev.departure_s = kT0 + 86400 + 1800;
+  ev.p_max_kw = 11;
+  ev.p_kw = 3.0;
+  Measurements m;
+  m.devices = {{ev}};
+  ForecastRequest req;
+  req.t0_s = kT0 + 86400 - 300;
+  req.dt_s = 30;
+  req.steps = 120;
+  req.measured = &m;
+  req.device_index = 0;
+  const std::string plant = "kwp = 13\ntilt_deg = 20\nazimuth_deg = 180\n";
+  const std::vector<std::pair<std::string, std::string>> forecasters = {
+      {"persistence", ""},
+      {"ev_sessions", ""},
+      {"pv_model", "ghi_trace = \"w\"\n" + plant},
+      {"load_model", "model_file = \"" EVGRID_SOURCE_DIR "/traces/ell/office_a_load_model.toml\"\n"},
+  };
+  for (const auto& [name, params] : forecasters) {
+    SCOPED_TRACE(name);
+    auto f = make<Forecaster>(PluginKind::Forecaster, name, params);
+    f->init(ri, DeviceDescription{"dev", DeviceRole::Load, "load", "", "abc"});
+    Forecast out;
+    ASSERT_NO_THROW(f->forecast(req, out));
+    ASSERT_EQ(out.p_kw.size(), 120u);
+    ASSERT_EQ(out.q_kvar.size(), 120u);
+    for (std::size_t i = 0; i < 120; ++i) {
+      EXPECT_TRUE(std::isfinite(out.p_kw[i]) && std::isfinite(out.q_kvar[i])) << "step " << i;
+    }
+    if (name == "ev_sessions") {
+      // 16 kWh in 35 min: the EV's declared need spread to its departure, 0 after it
+      EXPECT_NEAR(out.p_kw[0], 11.0, 1e-12);
+      EXPECT_EQ(out.p_kw[70], 0.0);
+    }
+    if (name == "pv_model") {
+      EXPECT_NEAR(out.p_kw[60], 0.0, 1e-9);  // after midnight: no sun
+    }
+  }
+}
+
 TEST(Oracle, ForecastsTheDevicesFutureExactlyAndRefusesControllableDevices) {
   Store st;
   st.series.emplace("load", io::TimeSeries({kT0, kT0 + 3600, kT0 + 86400}, {"p_kw"}, {{0.0, 36.0, 36.0}}));

@@ -121,6 +121,10 @@ struct Scenario {
   double dt_phys_s = 5.0;
   double dt_ctrl_s = 30.0;
   double dispatch_period_s = 300.0;
+  /// [clock] forecast_horizon_s, s: 0 = every forecast reaches to the end of the current
+  /// dispatch period; > 0 = over max(the rest of the period, forecast_horizon_s), in whole
+  /// control steps (a multiple of dt_ctrl_s, at most a day).
+  double forecast_horizon_s = 0.0;
   GridSpec grid;
   std::vector<TraceSpec> traces;
   std::vector<DeviceSpec> devices;
@@ -143,6 +147,9 @@ struct Scenario {
   std::int64_t control_steps() const;     ///< over all days
   int phys_per_ctrl() const { return static_cast<int>(dt_ctrl_s / dt_phys_s + 0.5); }
   int ctrl_per_period() const { return static_cast<int>(dispatch_period_s / dt_ctrl_s + 0.5); }
+  /// Control steps a forecast covers at step_in_period: to the period's end, or
+  /// forecast_horizon_s rounded up to whole control steps if that is longer.
+  int forecast_steps(int step_in_period) const;
 };
 
 /// What the command line changes in a scenario (`evgrid run|validate`), applied to the file's

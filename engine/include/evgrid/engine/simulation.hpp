@@ -6,7 +6,8 @@
 //  2. measurements of the last control step: GCP power averaged over it, device-bus voltages,
 //     device states (SoC, plug status, admissible ranges);
 //  3. the estimator turns them into the grid state;
-//  4. forecasters update their forecasts over the horizon (to the end of the dispatch period);
+//  4. forecasters update their forecasts over the horizon (to the end of the dispatch period, or
+//     over [clock] forecast_horizon_s if that is longer);
 //  5. (linearized grid model: with the AC load flow);
 //  6. the controller computes setpoints;
 //  7. the actuation layer checks each setpoint against the device's admissible ranges and its
