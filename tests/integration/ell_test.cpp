@@ -131,6 +131,29 @@ TEST_P(EllDay, RtMpcTracksTenfoldBetterThanNoControlWithinTheGridLimits) {
   fs::remove_all(out);
 }
 
+// The receding horizon (rt_mpc horizon_s, README "Receding horizon") over a whole ELL day:
+// 30-step LPs over the current and the next periods with the forecasts the engine requests over
+// [clock] forecast_horizon_s; the day finishes without a solver failure and still tracks the plan
+// far better than no control (a tenth of its RMSE, AEE and MAE on this day: 45.2 kW, 643 kWh,
+// 167 kW; the no-control run is left out to keep the test short, ~15 s of 30-step LPs).
+TEST(EllRecedingHorizon, RtMpcFinishesTheDayWithoutASolverFailure) {
+  const fs::path out = fs::temp_directory_path() / ("evgrid-test-receding-" + std::to_string(getpid()));
+  const nlohmann::json m =
+      run_scenario("ell-day1", out, nullptr,
+                   {"controller.horizon_s=900", "clock.forecast_horizon_s=900", "output.lcm_log=false",
+                    "output.timeseries=false", "counterfactual.enabled=false"});
+  ASSERT_EQ(m["status"], "finished");
+  const auto& c = m["controller"];
+  EXPECT_EQ(c["solver"]["failures"].get<int>(), 0);
+  EXPECT_EQ(c["solver"]["solves"].get<int>(), m["control_steps"].get<int>());
+  EXPECT_LE(c["tracking"]["rmse_kw"].get<double>(), 4.52);
+  EXPECT_LE(c["tracking"]["aee_kwh"].get<double>(), 64.3);
+  EXPECT_LE(c["tracking"]["mae_kw"].get<double>(), 16.7);
+  EXPECT_EQ(c["grid"]["voltage_violations"].get<int>(), 0);
+  EXPECT_EQ(c["grid"]["current_violations"].get<int>(), 0);
+  fs::remove_all(out);
+}
+
 INSTANTIATE_TEST_SUITE_P(Days, EllDay, ::testing::Values("ell-day1", "ell-day2"), [](const auto& info) {
   std::string s = info.param;
   std::replace(s.begin(), s.end(), '-', '_');

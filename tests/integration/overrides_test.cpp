@@ -62,7 +62,8 @@ TEST(Overrides, SetValuesAreTypedAsTheScenarioWouldBe) {
   evgrid::Scenario sc = evgrid::load_scenario(
       kDay1, set({"controller.backend=ipopt", "controller.w_bess=1e-5", "devices.bess1.capacity_kwh=500",
                   "devices.bess1.bus=B05", "clock.physics_step_s=10", "output.lcm_log=false",
-                  "counterfactual.enabled=false", "grid.v_min_pu=0.9", "clock.forecast_horizon_s=900"}));
+                  "counterfactual.enabled=false", "grid.v_min_pu=0.9", "clock.forecast_horizon_s=900",
+                  "controller.horizon_s=900"}));
   EXPECT_EQ(sc.controller.params.string("backend"), "ipopt");
   EXPECT_DOUBLE_EQ(sc.controller.params.number("w_bess"), 1e-5);
   EXPECT_DOUBLE_EQ(sc.devices[0].ref.params.number("capacity_kwh"), 500.0);
@@ -73,6 +74,7 @@ TEST(Overrides, SetValuesAreTypedAsTheScenarioWouldBe) {
   EXPECT_DOUBLE_EQ(sc.grid.v_min_pu, 0.9);
   EXPECT_DOUBLE_EQ(sc.forecast_horizon_s, 900.0);
   EXPECT_NE(sc.resolved_toml.find("forecast_horizon_s = 900"), std::string::npos) << sc.resolved_toml;
+  EXPECT_DOUBLE_EQ(sc.controller.params.number("horizon_s"), 900.0);
   // Text that a string key expects is a string, even when it reads as a TOML integer.
   EXPECT_EQ(evgrid::load_scenario(kDay1, set({"devices.bess1.bus=650"})).devices[0].bus, "650");
   EXPECT_EQ(evgrid::load_scenario(kDay1, set({"controller.backend=\"ipopt\""})).controller.params.string("backend"), "ipopt");
@@ -97,6 +99,11 @@ TEST(Overrides, BadSetValuesNameTheArgument) {
            {"clock.forecast_horizon_s=45",
             "--set clock.forecast_horizon_s=45: clock: forecast_horizon_s = 45 is not a whole multiple of control_step_s = 30"},
            {"clock.forecast_horizon_s=-30", "--set clock.forecast_horizon_s=-30: clock.forecast_horizon_s = -30: out of range"},
+           // rt_mpc refuses, at init, a receding horizon longer than the forecasts the engine requests
+           {"controller.horizon_s=900",
+            "--set controller.horizon_s=900: controller (plugin rt_mpc): horizon_s: a receding horizon of 900 s reaches "
+            "beyond the forecasts, which cover the rest of the dispatch period ([clock] forecast_horizon_s = 0); expected "
+            "[clock] forecast_horizon_s >= 900 (e.g. --set clock.forecast_horizon_s=900)"},
            {"devices.bess1.soc_init=0.95", "--set devices.bess1.soc_init=0.95: devices.bess1 (plugin bess): soc_init: must be inside"},
        }) {
     const std::string msg = error_of(kDay1, set({c.kv}));

@@ -13,10 +13,30 @@ namespace {
 // Column and row kinds for the keys (warm start across control steps).
 enum Kind : std::uint64_t {
   kPc = 1, kPd, kQp, kQn, kEvP, kEvWear, kEvShort, kDispAbs, kFlat, kSlackUp, kSlackDown, kPortP, kPortQ, kBessDelta, kP0, kQ0,
+  kBessTerm,
   kRowV = 32, kRowI, kRowGcp, kRowBessPoly, kRowBessSoc, kRowEvCap, kRowEvShort, kRowWearUp,
   kRowWearDown, kRowDispUp, kRowDispDown, kRowFlatUp, kRowFlatDown, kRowPortP, kRowPortQ, kRowBessDeltaC, kRowBessDeltaD, kRowBessSocLo,
-  kRowStation,
+  kRowStation, kRowBessTermUp, kRowBessTermDown,
 };
+
+/// A dispatch period of the horizon: its first horizon step, its steps, its plan value and the
+/// error already incurred in it (eps_hat: the current period only).
+struct PeriodSpan {
+  int first = 0, steps = 0;
+  double p_disp_kw = 0.0, past_error_kwh = 0.0;
+};
+
+/// The current period, then MpcInstance::next_periods (one period over H steps if none).
+std::vector<PeriodSpan> period_spans(const MpcInstance& x) {
+  std::vector<PeriodSpan> out;
+  out.push_back({0, x.current_steps(), x.p_disp_kw, x.past_error_kwh});
+  int at = out.back().steps;
+  for (const NextPeriod& p : x.next_periods) {
+    out.push_back({at, p.steps, p.p_disp_kw, 0.0});
+    at += p.steps;
+  }
+  return out;
+}
 
 /// The share of horizon step j an EV is still connected (its declared departure).
 double connected_share(const EvPoint& e, int j) {
@@ -303,28 +323,41 @@ Formulation build_lp(const MpcInstance& x, bool relaxed, const BuildOptions& opt
     }
   }
 
-  // --- f_disp = w_disp |eps_hat + eps|, eps = sum_j (p_disp - p0_j) h.
-  {
-    L.disp_abs = b.col(0.0, kInfinity, x.w.disp, key(kDispAbs, 0, kbar));
+  // --- f_disp = w_disp sum over the dispatch periods of the horizon of |E_m|: the current
+  // period's E = eps_hat + sum_j (p_disp - p0_j) h over its steps (the shrinking horizon: all H
+  // of them), each next period's the same over its steps inside the horizon against its plan
+  // value (README, "Receding horizon"). Keyed by the period's last step inside the horizon.
+  const std::vector<PeriodSpan> spans = period_spans(x);
+  for (std::size_t m = 0; m < spans.size(); ++m) {
+    const PeriodSpan& sp = spans[m];
+    const std::int64_t kend = k0 + sp.first + sp.steps - 1;
+    const int abs_col = b.col(0.0, kInfinity, x.w.disp, key(kDispAbs, 0, kend));
+    if (m == 0) L.disp_abs = abs_col;
+    else L.disp_abs_next.push_back(abs_col);
     // e_abs >= E and e_abs >= -E, E = eps_hat + sum_j (p_disp - c_j) h - sum_j h t_j
-    double e_const = x.past_error_kwh;
+    double e_const = sp.past_error_kwh;
     Terms tv;
-    for (int j = 0; j < H; ++j) {
-      e_const += (x.p_disp_kw - L.p0_const[j]) * h;
+    for (int j = sp.first; j < sp.first + sp.steps; ++j) {
+      e_const += (sp.p_disp_kw - L.p0_const[j]) * h;
       for (const auto& [col, v] : p0_terms[j]) tv.emplace_back(col, -v * h);
     }
     Terms up = tv, down;
-    up.emplace_back(L.disp_abs, -1.0);          // E - e_abs <= 0   <=>  tv - e_abs <= -e_const
-    b.row(up, -kInfinity, -e_const, key(kRowDispUp, 0, kbar));
+    up.emplace_back(abs_col, -1.0);             // E - e_abs <= 0   <=>  tv - e_abs <= -e_const
+    b.row(up, -kInfinity, -e_const, key(kRowDispUp, 0, kend));
     for (const auto& [col, v] : tv) down.emplace_back(col, -v);
-    down.emplace_back(L.disp_abs, -1.0);        // -E - e_abs <= 0  <=> -tv - e_abs <= e_const
-    b.row(down, -kInfinity, e_const, key(kRowDispDown, 0, kbar));
+    down.emplace_back(abs_col, -1.0);           // -E - e_abs <= 0  <=> -tv - e_abs <= e_const
+    b.row(down, -kInfinity, e_const, key(kRowDispDown, 0, kend));
   }
 
-  // --- Tie-break: per-step deviation from the even correction p0* = p_disp + eps_hat/(H h).
+  // --- Tie-break: per-step deviation from the even correction: p0* = p_disp + eps_hat/(n h) over
+  // the current period's n steps, a next period's plan value over its steps.
   if (x.w.flat > 0.0) {
-    const double target = x.p_disp_kw + x.past_error_kwh / (H * h);
+    std::vector<double> targets(Hs);
+    for (const PeriodSpan& sp : spans)
+      for (int j = sp.first; j < sp.first + sp.steps; ++j)
+        targets[static_cast<std::size_t>(j)] = sp.p_disp_kw + sp.past_error_kwh / (sp.steps * h);
     for (int j = 0; j < H; ++j) {
+      const double target = targets[static_cast<std::size_t>(j)];
       const int fl = b.col(0.0, kInfinity, x.w.flat * h, key(kFlat, 0, k0 + j));
       Terms up = p0_terms[j], down;
       up.emplace_back(fl, -1.0);                 // p0_j - target <= fl
@@ -388,7 +421,8 @@ Formulation build_lp(const MpcInstance& x, bool relaxed, const BuildOptions& opt
     }
   }
 
-  // --- BESS: SoC window over the horizon and the converter's P-Q polygon.
+  // --- BESS: SoC window over the horizon and the converter's P-Q polygon; the terminal term.
+  L.bess_terminal.assign(nb, -1);
   for (std::size_t i = 0; i < nb; ++i) {
     const BessPoint& s = x.bess[i];
     if (std::isfinite(s.capacity_kwh) && s.capacity_kwh > 0) {
@@ -413,6 +447,20 @@ Formulation build_lp(const MpcInstance& x, bool relaxed, const BuildOptions& opt
               key(kRowBessDeltaD, i, k0 + j));
         down.emplace_back(d, g);
         b.row(down, lo, kInfinity, key(kRowBessSocLo, i, k0 + j));
+      }
+      // Terminal term (receding horizon): w_terminal E |SoC_end - soc_ref| through t (SoC units)
+      // with t >= the upper-bound SoC at the end - ref (the SoC_max rows' eta_c p) and t >= ref -
+      // the exact SoC at the end (the d_j of the SoC_min rows, which t pushes up to f(p)): t is
+      // never below the true |SoC_end - ref|.
+      if (std::isfinite(s.soc_ref) && x.w.terminal > 0.0) {
+        const int t = b.col(0.0, kInfinity, x.w.terminal * s.capacity_kwh, key(kBessTerm, i, kbar));
+        L.bess_terminal[i] = t;
+        Terms tu = up, td;
+        tu.emplace_back(t, -1.0);              // soc + sum eta_c p g - ref <= t
+        b.row(std::move(tu), -kInfinity, s.soc_ref - s.soc, key(kRowBessTermUp, i, kbar));
+        for (const auto& [col, v] : down) td.emplace_back(col, -v);
+        td.emplace_back(t, -1.0);              // ref - soc - sum d g <= t
+        b.row(std::move(td), -kInfinity, s.soc - s.soc_ref, key(kRowBessTermDown, i, kbar));
       }
     }
     if (std::isfinite(s.s_max)) {
@@ -512,13 +560,17 @@ MpcSolution extract_solution(const MpcInstance& x, const Formulation& f, const s
     s.ev_p[i] = s.ev_p_traj[i][0];
   }
   s.p0.resize(Hs);
-  s.residual_error_kwh = x.past_error_kwh;
   for (std::size_t j = 0; j < Hs; ++j) {
     double p = L.p0_const[j];
     for (std::size_t t = 0; t < L.p0_cols[j].size(); ++t) p += L.p0_coef[j][t] * v[L.p0_cols[j][t]];
     s.p0[j] = p;
-    s.residual_error_kwh += (x.p_disp_kw - p) * h;
   }
+  for (const PeriodSpan& sp : period_spans(x)) {
+    double e = sp.past_error_kwh;
+    for (int j = sp.first; j < sp.first + sp.steps; ++j) e += (sp.p_disp_kw - s.p0[static_cast<std::size_t>(j)]) * h;
+    s.period_error_kwh.push_back(e);
+  }
+  s.residual_error_kwh = s.period_error_kwh.front();
   for (int c : L.slack) s.max_slack = std::max(s.max_slack, v[c]);
   return s;
 }

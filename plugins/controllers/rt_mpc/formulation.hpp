@@ -25,7 +25,9 @@ struct Layout {
   /// the total is port_*_const + the port_* column's value (if any).
   std::vector<double> port_p_const, port_q_const;
   std::vector<int> ev_shortfall;    ///< per EV, -1 if no target term
-  int disp_abs = -1;
+  int disp_abs = -1;                ///< |error| of the current period
+  std::vector<int> disp_abs_next;   ///< |error| of each of MpcInstance::next_periods
+  std::vector<int> bess_terminal;   ///< per BESS, |SoC_end - soc_ref| (-1: no terminal term)
   std::vector<int> slack;           ///< relaxed problem: the slack columns
   /// p0 prediction: p0_j = p0_const[j] + sum over (p0_cols[j][t], p0_coef[j][t]) x
   std::vector<double> p0_const;
@@ -68,7 +70,12 @@ struct MpcSolution {
   std::vector<std::vector<double>> bess_p_traj, bess_q_traj;
   std::vector<std::vector<double>> ev_soc;     ///< per EV, SoC at the end of each step
   std::vector<std::vector<double>> ev_p_traj;
-  double residual_error_kwh = 0.0;             ///< eps_hat + eps at the predicted trajectory
+  /// The current period's eps_hat + eps at the predicted trajectory, kWh (load convention: > 0 =
+  /// less energy drawn than planned).
+  double residual_error_kwh = 0.0;
+  /// Per dispatch period in the horizon (the current one first, then MpcInstance::next_periods):
+  /// its predicted energy error over its steps inside the horizon, kWh (the first = residual_error_kwh).
+  std::vector<double> period_error_kwh;
   double max_slack = 0.0;                      ///< relaxed problem: largest slack (LP units)
 };
 

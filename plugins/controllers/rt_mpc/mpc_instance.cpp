@@ -74,12 +74,16 @@ class Reader {
 }  // namespace
 
 void write_instance(std::ostream& os, const MpcInstance& x) {
-  os << "rt_mpc_instance 2\n";
+  os << "rt_mpc_instance 3\n";
   os << "k " << x.k << "\nhorizon " << x.horizon << "\ndt_s " << fmt(x.dt_s) << "\np_disp_kw "
      << fmt(x.p_disp_kw) << "\npast_error_kwh " << fmt(x.past_error_kwh) << '\n';
+  os << "next_periods " << x.next_periods.size();
+  for (const NextPeriod& p : x.next_periods) os << ' ' << p.steps << ' ' << fmt(p.p_disp_kw);
+  os << '\n';
   const Weights& w = x.w;
   os << "weights";
-  for (double v : {w.disp, w.ev_soc, w.ev_wear, w.bess, w.bess_q, w.flat, w.ev_prio, w.slack_v, w.slack_i, w.slack_s})
+  for (double v : {w.disp, w.ev_soc, w.ev_wear, w.bess, w.bess_q, w.flat, w.ev_prio, w.slack_v, w.slack_i, w.slack_s,
+                   w.terminal})
     os << ' ' << fmt(v);
   os << "\npolygon_sides " << x.polygon_sides << "\nports " << x.n_ports << '\n';
   put_array(os, "fixed_p", x.fixed_p);
@@ -92,7 +96,7 @@ void write_instance(std::ostream& os, const MpcInstance& x) {
   for (const BessPoint& b : x.bess) {
     os << "  " << b.port << ' ' << b.device << ' ' << b.point;
     for (double v : {b.soc, b.soc_min, b.soc_max, b.capacity_kwh, b.eta_c, b.eta_d, b.p_min, b.p_max,
-                     b.q_min, b.q_max, b.s_max, b.p_meas, b.q_meas})
+                     b.q_min, b.q_max, b.s_max, b.p_meas, b.q_meas, b.soc_ref})
       os << ' ' << fmt(v);
     os << '\n';
   }
@@ -126,9 +130,10 @@ MpcInstance read_instance(std::istream& is) {
   MpcInstance x;
   r.expect("rt_mpc_instance");
   // Version 1 (before departures inside the horizon and station limits): every EV connected over
-  // the whole horizon, no station limit.
+  // the whole horizon, no station limit. Versions 1 and 2 (before the receding horizon): one
+  // dispatch period over the whole horizon, no terminal SoC term.
   const long version = r.integer();
-  if (version != 1 && version != 2) throw Error("rt_mpc instance: unsupported version " + std::to_string(version));
+  if (version < 1 || version > 3) throw Error("rt_mpc instance: unsupported version " + std::to_string(version));
   r.expect("k");
   x.k = r.integer();
   r.expect("horizon");
@@ -140,11 +145,25 @@ MpcInstance read_instance(std::istream& is) {
   x.p_disp_kw = r.num();
   r.expect("past_error_kwh");
   x.past_error_kwh = r.num();
+  if (version >= 3) {
+    r.expect("next_periods");
+    const long m = r.integer();
+    if (m < 0 || m >= x.horizon) throw Error("rt_mpc instance: next_periods must be in [0, horizon)");
+    x.next_periods.resize(static_cast<std::size_t>(m));
+    for (NextPeriod& p : x.next_periods) {
+      p.steps = static_cast<int>(r.integer());
+      p.p_disp_kw = r.num();
+      if (p.steps < 1) throw Error("rt_mpc instance: a next period has fewer than 1 step");
+    }
+    if (x.current_steps() < 1)
+      throw Error("rt_mpc instance: the next periods' steps leave the current period no step of the horizon");
+  }
   r.expect("weights");
   Weights& w = x.w;
   for (double* v : {&w.disp, &w.ev_soc, &w.ev_wear, &w.bess, &w.bess_q, &w.flat, &w.ev_prio, &w.slack_v,
                     &w.slack_i, &w.slack_s})
     *v = r.num();
+  if (version >= 3) w.terminal = r.num();
   r.expect("polygon_sides");
   x.polygon_sides = static_cast<int>(r.integer());
   r.expect("ports");
@@ -171,6 +190,7 @@ MpcInstance read_instance(std::istream& is) {
     for (double* v : {&b.soc, &b.soc_min, &b.soc_max, &b.capacity_kwh, &b.eta_c, &b.eta_d, &b.p_min,
                       &b.p_max, &b.q_min, &b.q_max, &b.s_max, &b.p_meas, &b.q_meas})
       *v = r.num();
+    if (version >= 3) b.soc_ref = r.num();
   }
   r.expect("evs");
   x.evs.resize(static_cast<std::size_t>(r.integer()));
@@ -218,6 +238,16 @@ MpcInstance read_instance_file(const std::string& path) {
   return read_instance(f);
 }
 
+int horizon_steps(const ControllerInput& in, double horizon_s) {
+  const int rest = std::max(1, in.steps_per_period - in.step_in_period);
+  if (!(horizon_s > 0.0)) return rest;
+  const int wanted = static_cast<int>(std::ceil(horizon_s / in.dt_s - 1e-9));
+  // The plan is the day's: there is none after its last period, and the horizon stops there.
+  const long after = static_cast<long>(in.plan_kw.size()) - in.period_in_day - 1;
+  const long to_day_end = rest + std::max(0L, after) * in.steps_per_period;
+  return static_cast<int>(std::max<long>(rest, std::min<long>(wanted, to_day_end)));
+}
+
 double interpolate_target(double soc, double target, double t_s, double departure_s, int horizon,
                           double dt_s) {
   if (std::isnan(target) || std::isnan(soc)) return kNaN;
@@ -244,8 +274,16 @@ MpcInstance instance_from_input(const ControllerInput& in, const InstanceOptions
                                 InstanceNotes* notes) {
   MpcInstance x;
   x.k = in.k;
-  x.horizon = std::max(1, in.steps_per_period - in.step_in_period);
+  x.horizon = horizon_steps(in, opt.horizon_s);
   x.dt_s = in.dt_s;
+  // Receding horizon: the periods after the current one, each with its plan value.
+  for (int left = x.horizon - std::max(1, in.steps_per_period - in.step_in_period), m = 1; left > 0; ++m) {
+    NextPeriod p;
+    p.steps = std::min(left, std::max(1, in.steps_per_period));
+    p.p_disp_kw = in.plan_kw[static_cast<std::size_t>(in.period_in_day + m)];
+    x.next_periods.push_back(p);
+    left -= p.steps;
+  }
   x.p_disp_kw = in.p_disp_kw;
   x.w = opt.w;
   x.polygon_sides = opt.polygon_sides;
@@ -302,6 +340,9 @@ MpcInstance instance_from_input(const ControllerInput& in, const InstanceOptions
           b.s_max = s.s_max_kva;
           b.p_meas = s.p_kw;
           b.q_meas = s.q_kvar;
+          // Receding horizon: the terminal term keeps the SoC at the horizon's end near the SoC
+          // now, so that no energy moves just because the horizon ends (README).
+          if (opt.horizon_s > 0.0) b.soc_ref = b.soc;
           x.bess.push_back(b);
         } else {
           EvPoint e;

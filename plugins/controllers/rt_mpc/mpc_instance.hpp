@@ -1,5 +1,7 @@
 // rt_mpc/mpc_instance.hpp — the data of one RT-MPC problem (one control step), independent of
-// the solver: what the controller knows at step k, already reduced to the horizon k .. k_bar.
+// the solver: what the controller knows at step k, already reduced to the horizon k .. k_bar
+// (the rest of the dispatch period, the paper's shrinking horizon; or, with `horizon_s`, a
+// receding horizon over the next periods too: README, "Receding horizon").
 //
 // Units: kW, kvar, kVA, kWh, s, SoC as a fraction. LOAD CONVENTION: + = consumption.
 // An instance can be written to and read from a small text file (write_instance/read_instance),
@@ -31,6 +33,10 @@ struct Weights {
   double slack_v = 1e5;     ///< 1/pu: relaxed problem, voltage-limit violation per row and step
   double slack_i = 1e3;     ///< 1/A: relaxed problem, current-limit violation
   double slack_s = 1e3;     ///< 1/kVA: relaxed problem, GCP transformer-limit violation
+  /// 1/kWh: |SoC_end - SoC_ref| x capacity of every BESS with a reference (BessPoint::soc_ref:
+  /// the receding horizon only); far below disp and ev_soc, below the charging reward of an EV
+  /// that needs charge (README, "Receding horizon").
+  double terminal = 2e-3;
 };
 
 /// A battery control point (p and q controllable).
@@ -44,6 +50,9 @@ struct BessPoint {
   double q_min = 0.0, q_max = 0.0;
   double s_max = kInfinity;         ///< converter circle, kVA
   double p_meas = 0.0, q_meas = 0.0;
+  /// Reference of the terminal term w.terminal |SoC_end - soc_ref| capacity (receding horizon:
+  /// the SoC now, README); NaN = no terminal term (the shrinking horizon).
+  double soc_ref = kNaN;
 };
 
 /// An EV plug control point (p controllable, q = 0).
@@ -67,12 +76,22 @@ struct EvPoint {
   double connected_steps = kInfinity;
 };
 
+/// A dispatch period after the current one that a receding horizon reaches.
+struct NextPeriod {
+  int steps = 1;                    ///< its horizon steps (all of its steps but in the last one)
+  double p_disp_kw = 0.0;           ///< its plan value (ControllerInput::plan_kw), kW, load conv.
+};
+
 struct MpcInstance {
   std::int64_t k = 0;               ///< control step index (keys the Clp warm start)
   int horizon = 1;                  ///< H = k_bar - k + 1 steps
   double dt_s = 30.0;
-  double p_disp_kw = 0.0;
+  double p_disp_kw = 0.0;           ///< the current period's plan value, kW
   double past_error_kwh = 0.0;      ///< eps_hat: sum_{j=k_}^{k-1} (p_disp - p_meas_0,j) dt/3600
+  /// The periods after the current one inside the horizon, in order: the current period has the
+  /// first current_steps() steps (to its end), next_periods[0] the following ones, ... Each
+  /// period has its own dispatch term. Empty: the shrinking horizon (one period, H steps).
+  std::vector<NextPeriod> next_periods;
   Weights w;
   int polygon_sides = 16;
   int n_ports = 0;
@@ -95,6 +114,12 @@ struct MpcInstance {
   double s_max_kva = kInfinity;
 
   int cols() const { return 2 * n_ports; }
+  /// Horizon steps of the current period (H minus the next periods' steps).
+  int current_steps() const {
+    int s = horizon;
+    for (const NextPeriod& p : next_periods) s -= p.steps;
+    return s;
+  }
 };
 
 /// Writes an instance as text (format described in README.md). Doubles are written exactly.
@@ -124,6 +149,11 @@ struct InstanceOptions {
   /// limit (README, "Grid limits and margins").
   double i_margin = 0.02;
   double v_margin_pu = 0.002;
+  /// Parameter `horizon_s`, s: 0 = the paper's shrinking horizon to the end of the current
+  /// dispatch period; > 0 = a receding horizon of ceil(horizon_s / dt) steps, at least to the end
+  /// of the current period and at most to the day's end (the last period of the plan), with a
+  /// dispatch term per period and the terminal SoC term (README, "Receding horizon").
+  double horizon_s = 0.0;
 
   bool controls_bess(const DeviceDescription& d) const { return control_bess && d.role == DeviceRole::Storage; }
   bool controls_evcs(const DeviceDescription& d) const { return control_evcs && d.role == DeviceRole::EvCharging; }
@@ -134,6 +164,10 @@ struct InstanceNotes {
   bool grid_model_invalid = false;  ///< grid_model->valid was false (or its ports did not match)
   std::string grid_detail;
 };
+
+/// Horizon steps at control step `in`: the rest of the period for horizon_s = 0, else
+/// max(rest, ceil(horizon_s / dt)), at most to the end of the day's plan.
+int horizon_steps(const ControllerInput& in, double horizon_s);
 
 /// The paper's interpolation of the SoC target to the horizon's end (README, "readings"):
 /// soc + (target - soc) * min(1, H dt / (departure - t)); full target if the departure is unknown

@@ -1,6 +1,11 @@
 // Controller plugin `rt_mpc`: the seed paper's real-time MPC (Section III-B), an LP solved every
-// control step over the rest of the current dispatch period, with Ipopt or Clp. See README.md.
+// control step over the rest of the current dispatch period (or, with `horizon_s`, a receding
+// horizon over the next periods of the plan too), with Ipopt or Clp. See README.md.
 #include <evgrid/sdk.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "mpc_controller.hpp"
 
@@ -21,6 +26,7 @@ ControllerConfig config_from(const evgrid::ParamSet& ps) {
   c.instance.ignore_grid = ps.string("grid") == "ignore";
   c.instance.i_margin = ps.number("i_margin");
   c.instance.v_margin_pu = ps.number("v_margin_pu");
+  c.instance.horizon_s = ps.number("horizon_s");
   auto& w = c.instance.w;
   w.disp = ps.number("w_disp");
   w.ev_soc = ps.number("w_ev_soc");
@@ -32,7 +38,14 @@ ControllerConfig config_from(const evgrid::ParamSet& ps) {
   w.slack_v = ps.number("w_slack_v");
   w.slack_i = ps.number("w_slack_i");
   w.slack_s = ps.number("w_slack_s");
+  w.terminal = ps.number("w_terminal");
   return c;
+}
+
+std::string seconds(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
 }
 
 class RtMpc final : public evgrid::Controller {
@@ -68,6 +81,14 @@ class RtMpc final : public evgrid::Controller {
         p::number("w_slack_v", "1/pu", 1e5, 0.0, 1e12, "Relaxed problem: cost of a voltage-limit violation."),
         p::number("w_slack_i", "1/A", 1e3, 0.0, 1e12, "Relaxed problem: cost of a line-current violation."),
         p::number("w_slack_s", "1/kVA", 1e3, 0.0, 1e12, "Relaxed problem: cost of a GCP transformer violation."),
+        p::number("horizon_s", "s", 0.0, 0.0, 86400.0,
+                  "0: the paper's shrinking horizon to the end of the dispatch period; > 0: a receding horizon of "
+                  "ceil(horizon_s / control step) steps (at least to the period's end, at most to the day's end) that "
+                  "tracks the plan's next periods too. Beyond one dispatch period it needs [clock] forecast_horizon_s "
+                  ">= horizon_s."),
+        p::number("w_terminal", "1/kWh", 2e-3, 0.0, 1e9,
+                  "Receding horizon: weight of |SoC at the horizon's end - SoC now| x capacity of every BESS (below the "
+                  "EV charging reward of an EV that needs charge; far below w_disp)."),
         p::integer("polygon_sides", "1", 16, 4, 256,
                    "Sides of the polygons that replace the BESS and GCP P-Q circles (inscribed)."),
         p::string("record_dir", "", "",
@@ -75,13 +96,30 @@ class RtMpc final : public evgrid::Controller {
     };
   }
 
-  explicit RtMpc(const evgrid::ParamSet& ps) : mpc_(config_from(ps)) {}
+  explicit RtMpc(const evgrid::ParamSet& ps) : ps_(ps), mpc_(config_from(ps)) {}
+
+  /// A receding horizon longer than a dispatch period needs the forecasts to reach as far: the
+  /// engine requests them over [clock] forecast_horizon_s (RunInfo::forecast_horizon_s).
+  void init(const evgrid::RunInfo& run, std::span<const evgrid::DeviceDescription>) override {
+    const double hs = ps_.number("horizon_s");
+    if (hs > run.forecast_horizon_s && hs > run.dispatch_period_s) {
+      // the forecast horizon to ask for: horizon_s in whole control steps (the key's unit)
+      const double need = std::ceil(hs / run.dt_ctrl_s - 1e-9) * run.dt_ctrl_s;
+      ps_.fail("horizon_s", "a receding horizon of " + seconds(hs) + " s reaches beyond the forecasts, which cover " +
+                                (run.forecast_horizon_s > 0 ? "[clock] forecast_horizon_s = " + seconds(run.forecast_horizon_s) + " s"
+                                                            : std::string("the rest of the dispatch period ([clock] forecast_horizon_s = 0)")) +
+                                "; expected [clock] forecast_horizon_s >= " + seconds(need) +
+                                " (e.g. --set clock.forecast_horizon_s=" + seconds(need) +
+                                ") or horizon_s <= dispatch_period_s = " + seconds(run.dispatch_period_s));
+    }
+  }
 
   void compute(const evgrid::ControllerInput& in, evgrid::ControllerOutput& out) override {
     mpc_.compute(in, out);
   }
 
  private:
+  evgrid::ParamSet ps_;
   MpcController mpc_;
 };
 

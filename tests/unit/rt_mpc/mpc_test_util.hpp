@@ -19,6 +19,7 @@ struct Scene {
   GridState state;
   double p_disp = 0.0;
   int step_in_period = 0;
+  int period_in_day = 0;            ///< plan[period_in_day] is set to p_disp by input()
   std::int64_t k = 0;
 
   Scene() {
@@ -127,8 +128,9 @@ struct Scene {
     in.steps_per_period = 10;
     in.step_in_period = step_in_period;
     in.p_disp_kw = p_disp;
-    plan[0] = p_disp;
+    plan[static_cast<std::size_t>(period_in_day)] = p_disp;
     in.plan_kw = plan;
+    in.period_in_day = period_in_day;
     in.gcp_p_period_kw = gcp_period;
     in.grid = &state;
     in.devices = devices;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "formulation.hpp"
+#include "golden_scenes.hpp"
 #include "ipopt_ldl.hpp"
 #include "lp.hpp"
 #include "mpc_controller.hpp"
@@ -344,11 +345,12 @@ TEST(RtMpcInstance, AStationDrawsAtMostItsLimitAtEveryStep) {
     most = std::max(most, sum);
   }
   EXPECT_GT(most, 172.0 + 1.0);
-  // Instances are written as version 2; the stored recordings are version 1 (read with no
-  // departure and no station limit, RtMpcBackends.SameOptimumOnTheStoredProblems).
+  // Instances are written as version 3; the stored recordings are version 1 (read with no
+  // departure and no station limit, RtMpcBackends.SameOptimumOnTheStoredProblems) and 2
+  // (data/golden, RtMpcHorizon.ZeroGivesTheShrinkingHorizonLpBitForBit).
   std::stringstream ss;
   write_instance(ss, x);
-  EXPECT_EQ(ss.str().rfind("rt_mpc_instance 2\n", 0), 0u);
+  EXPECT_EQ(ss.str().rfind("rt_mpc_instance 3\n", 0), 0u);
 }
 
 TEST(RtMpcController, AcPlugCommandsAreStepsFromTheMinimumCurrent) {
@@ -657,6 +659,254 @@ TEST_P(RtMpcBoth, InvalidGridModelSolvesOnTheCopperPlateAndSaysSoOnce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RtMpcBoth, ::testing::Values("ipopt", "clp"));
+
+// ---------------------------------------------------------------------------------------------
+// The receding horizon (horizon_s; README, "Receding horizon").
+
+struct GoldenSolution {
+  int status = -1, rows = 0, cols = 0;
+  double objective = 0.0;
+  std::vector<double> x;
+};
+
+GoldenSolution read_golden_solution(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  GoldenSolution g;
+  std::string w;
+  std::size_t n = 0;
+  f >> w >> g.status >> w >> g.objective >> w >> n;
+  g.x.resize(n);
+  for (double& v : g.x) f >> v;
+  f >> w >> g.rows >> w >> g.cols;
+  if (!f) throw Error("cannot read " + p.string());
+  return g;
+}
+
+// horizon_s = 0 is the paper's shrinking horizon exactly as before the receding horizon: the
+// instances (version 2 files written by the rt_mpc core of commit b55ad3e from the scenes of
+// golden_scenes.hpp) and the cold Clp solutions of their LPs are reproduced bit for bit.
+TEST(RtMpcHorizon, ZeroGivesTheShrinkingHorizonLpBitForBit) {
+  int n = 0;
+  for (test::GoldenScene& g : test::golden_scenes()) {
+    SCOPED_TRACE(g.name);
+    const MpcInstance recorded = read_instance_file((kData / "golden" / (g.name + ".mpc")).string());
+    const GoldenSolution sol = read_golden_solution(kData / "golden" / (g.name + ".sol"));
+    InstanceOptions opt;
+    ASSERT_EQ(opt.horizon_s, 0.0);  // the default
+    const MpcInstance now = instance_from_input(g.scene.input(), opt);
+    EXPECT_EQ(now.horizon, 10 - g.scene.step_in_period);
+    EXPECT_TRUE(now.next_periods.empty());
+    for (const BessPoint& b : now.bess) EXPECT_TRUE(std::isnan(b.soc_ref));
+    std::stringstream a, b;
+    write_instance(a, recorded);
+    write_instance(b, now);
+    EXPECT_EQ(a.str(), b.str());
+    const Formulation f = build_lp(now);
+    EXPECT_TRUE(f.layout.disp_abs_next.empty());
+    for (int t : f.layout.bess_terminal) EXPECT_EQ(t, -1);
+    ASSERT_EQ(f.lp.rows(), sol.rows);
+    ASSERT_EQ(f.lp.cols(), sol.cols);
+    const LpResult r = make_backend("clp")->solve(f.lp);
+    ASSERT_EQ(static_cast<int>(r.status), sol.status);
+    EXPECT_EQ(r.objective, sol.objective);  // bit for bit
+    EXPECT_EQ(r.x, sol.x);
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+}
+
+// The scene of the horizon tests: a 50 kW load (forecast over 30 steps: 50 kW for the rest of the
+// current period, 60 kW in the next, 45 kW after), a 300 kWh battery, the plan 30 / 40 / 20 / 35 kW
+// in the current and the next three periods; at the period's fifth step.
+Scene horizon_scene() {
+  Scene s;
+  s.step_in_period = 4;
+  s.k = 4;
+  s.period_in_day = 100;
+  s.add_load("office", 50.0, 0.0, true, 30);
+  for (std::size_t j = 0; j < 30; ++j) s.forecasts[0].p_kw[j] = j < 6 ? 50.0 : (j < 16 ? 60.0 : 45.0);
+  s.add_bess("bess", 300, 150, 0.5);
+  s.copper_plate();
+  s.p_disp = 30.0;
+  s.plan[101] = 40.0;
+  s.plan[102] = 20.0;
+  s.plan[103] = 35.0;
+  s.plan[104] = -99.0;  // beyond 900 s: never seen
+  s.gcp_period = {30.0, 30.0, 30.0, 30.0};
+  return s;
+}
+
+TEST(RtMpcHorizon, NineHundredSecondsSpanThirtyStepsAndTheNextPeriodsPlans) {
+  Scene s = horizon_scene();
+  InstanceOptions opt;
+  opt.horizon_s = 900;
+  const MpcInstance x = instance_from_input(s.input(), opt);
+  // 6 steps to the end of the current period, then 10 + 10 + 4 of the next three periods.
+  EXPECT_EQ(x.horizon, 30);
+  EXPECT_EQ(x.current_steps(), 6);
+  ASSERT_EQ(x.next_periods.size(), 3u);
+  EXPECT_EQ(x.next_periods[0].steps, 10);
+  EXPECT_EQ(x.next_periods[1].steps, 10);
+  EXPECT_EQ(x.next_periods[2].steps, 4);
+  EXPECT_EQ(x.next_periods[0].p_disp_kw, 40.0);
+  EXPECT_EQ(x.next_periods[1].p_disp_kw, 20.0);
+  EXPECT_EQ(x.next_periods[2].p_disp_kw, 35.0);
+  for (std::size_t j = 0; j < 30; ++j) EXPECT_EQ(x.fixed_p[j], s.forecasts[0].p_kw[j]) << j;  // the whole forecast
+  ASSERT_EQ(x.bess.size(), 1u);
+  EXPECT_EQ(x.bess[0].soc_ref, 0.5);
+  const Formulation f = build_lp(x);
+  EXPECT_EQ(f.layout.H, 30);
+  EXPECT_EQ(f.layout.disp_abs_next.size(), 3u);
+  EXPECT_GE(f.layout.bess_terminal[0], 0);
+  const Both r = solve_both(f.lp);
+  const std::vector<double> plan_of_step = [&] {
+    std::vector<double> p;
+    for (int j = 0; j < 30; ++j) p.push_back(j < 6 ? 30.0 : (j < 16 ? 40.0 : (j < 26 ? 20.0 : 35.0)));
+    return p;
+  }();
+  for (const LpResult* res : {&r.clp, &r.ipopt}) {
+    ASSERT_EQ(res->status, LpStatus::Optimal) << res->detail;
+    const MpcSolution sol = extract_solution(x, f, res->x);
+    ASSERT_EQ(sol.period_error_kwh.size(), 4u);
+    for (double e : sol.period_error_kwh) EXPECT_NEAR(e, 0.0, 1e-6);
+    EXPECT_EQ(sol.residual_error_kwh, sol.period_error_kwh[0]);
+    // every period tracked at its own plan value, evenly (w_flat): the battery makes up the rest
+    for (std::size_t j = 0; j < 30; ++j) {
+      EXPECT_NEAR(sol.p0[j], plan_of_step[j], 1e-4) << "step " << j;
+      EXPECT_NEAR(sol.bess_p_traj[0][j], plan_of_step[j] - s.forecasts[0].p_kw[j], 1e-3) << "step " << j;
+    }
+  }
+  // The file format carries the next periods and the terminal reference (version 3).
+  std::stringstream ss;
+  write_instance(ss, x);
+  const MpcInstance back = read_instance(ss);
+  ASSERT_EQ(back.next_periods.size(), 3u);
+  EXPECT_EQ(back.next_periods[2].steps, 4);
+  EXPECT_EQ(back.next_periods[2].p_disp_kw, 35.0);
+  EXPECT_EQ(back.bess[0].soc_ref, 0.5);
+  EXPECT_EQ(back.w.terminal, x.w.terminal);
+  const Formulation fb = build_lp(back);
+  EXPECT_EQ(fb.lp.value, f.lp.value);
+  EXPECT_EQ(fb.lp.row_hi, f.lp.row_hi);
+  EXPECT_EQ(fb.lp.c, f.lp.c);
+  EXPECT_EQ(fb.lp.col_key, f.lp.col_key);
+}
+
+TEST(RtMpcHorizon, TheHorizonStopsAtTheDaysEndWhereThePlanEnds) {
+  Scene s = horizon_scene();
+  InstanceOptions opt;
+  opt.horizon_s = 900;
+  s.period_in_day = 286;  // 23:50: one period after this one
+  s.plan[287] = 12.0;
+  MpcInstance x = instance_from_input(s.input(), opt);
+  EXPECT_EQ(x.horizon, 16);
+  ASSERT_EQ(x.next_periods.size(), 1u);
+  EXPECT_EQ(x.next_periods[0].steps, 10);
+  EXPECT_EQ(x.next_periods[0].p_disp_kw, 12.0);
+  s.period_in_day = 287;  // the day's last period: to its end, like the shrinking horizon
+  x = instance_from_input(s.input(), opt);
+  EXPECT_EQ(x.horizon, 6);
+  EXPECT_TRUE(x.next_periods.empty());
+  EXPECT_EQ(x.bess[0].soc_ref, 0.5);  // still the receding horizon's terminal term
+  // A horizon shorter than the rest of the period is the rest of the period.
+  opt.horizon_s = 60;
+  s.period_in_day = 100;
+  EXPECT_EQ(instance_from_input(s.input(), opt).horizon, 6);
+  // Whole steps, rounded up.
+  opt.horizon_s = 301;
+  x = instance_from_input(s.input(), opt);
+  EXPECT_EQ(x.horizon, 11);
+  ASSERT_EQ(x.next_periods.size(), 1u);
+  EXPECT_EQ(x.next_periods[0].steps, 5);
+}
+
+// The terminal term against an EV that needs (almost) nothing: with the receding horizon and no
+// terminal term the battery would pour its energy into the EV for the charging reward and end
+// the horizon at its SoC minimum; with w_terminal it ends near the SoC it started from (what the
+// EV's interpolated target asks is still delivered).
+TEST(RtMpcHorizon, TheTerminalTermKeepsTheBatteryFromEmptyingIntoAnEvThatNeedsNothing) {
+  Scene s;
+  s.add_load("office", 20.0, 0.0, true, 30);
+  const int b = s.add_bess("bess", 25, 25, 0.3);
+  // 60 kWh, 50 % -> 55 % in 10 h: priority 0.06; over 900 s its target asks 0.075 kWh
+  const int ev = s.add_evcs("evcs", {{true, 0.5, 60, 0.55, 36000, 22, 0}});
+  s.copper_plate();
+  s.p_disp = 20.0;
+  std::fill(s.plan.begin(), s.plan.end(), 20.0);
+  for (const char* backend : {"clp", "ipopt"}) {
+    SCOPED_TRACE(backend);
+    ControllerConfig c;
+    c.backend = backend;
+    c.instance.horizon_s = 900;
+    c.instance.w.terminal = 0.0;
+    MpcController without(c);
+    ControllerOutput out = s.output();
+    without.compute(s.input(), out);
+    ASSERT_EQ(without.last().path, StepReport::Path::Primary);
+    EXPECT_NEAR(without.last().solution.bess_soc[0].back(), 0.2, 1e-6);  // emptied
+    EXPECT_GT(out.setpoints[ev][0].p_kw, 1.0);
+    EXPECT_LT(out.setpoints[b][0].p_kw, -1.0);
+
+    c.instance.w = Weights{};  // the default w_terminal
+    MpcController with(c);
+    out = s.output();
+    with.compute(s.input(), out);
+    ASSERT_EQ(with.last().path, StepReport::Path::Primary);
+    const MpcSolution& sol = with.last().solution;
+    const double need_kwh = (interpolate_target(0.5, 0.55, Scene::t0(), Scene::t0() + 36000, 30, 30) - 0.5) * 60;
+    EXPECT_NEAR(need_kwh, 0.075, 1e-12);
+    EXPECT_GT(sol.bess_soc[0].back(), 0.3 - 1.1 * need_kwh / (0.95 * 0.95 * 25));  // the EV's need only
+    EXPECT_GE(sol.ev_soc[0].back(), 0.5 + need_kwh / 60 - 1e-7);
+    for (double e : sol.period_error_kwh) EXPECT_NEAR(e, 0.0, 1e-6);  // tracking unchanged
+  }
+}
+
+// ... but the order of the defaults stays (README): an EV that needs charge (priority 0.3) still
+// gets the battery's energy beyond its interpolated target, as with the shrinking horizon, and
+// dispatch tracking is worth far more than the terminal term: a load above the plan is covered
+// from the battery whatever its SoC at the horizon's end.
+TEST(RtMpcHorizon, TheTerminalTermStaysBelowTrackingAndTheEvChargingReward) {
+  Scene s;
+  s.add_load("office", 20.0, 0.0, true, 30);
+  const int b = s.add_bess("bess", 25, 25, 0.5);
+  // 60 kWh, 50 % -> 80 % in 3 h: priority 0.31; over 900 s its target asks 1.5 kWh
+  const int ev = s.add_evcs("evcs", {{true, 0.5, 60, 0.8, 3 * 3600, 22, 0}});
+  s.copper_plate();
+  s.p_disp = 20.0;
+  std::fill(s.plan.begin(), s.plan.end(), 20.0);
+  ControllerConfig c;
+  c.backend = "clp";
+  c.instance.horizon_s = 900;
+  MpcController mpc(c);
+  ControllerOutput out = s.output();
+  mpc.compute(s.input(), out);
+  const MpcSolution& sol = mpc.last().solution;
+  const double target = interpolate_target(0.5, 0.8, Scene::t0(), Scene::t0() + 3 * 3600, 30, 30);
+  EXPECT_GT(sol.ev_soc[0].back(), target + 0.01);            // beyond its target ...
+  EXPECT_LT(sol.bess_soc[0].back(), 0.5 - 0.02);             // ... from the battery
+  EXPECT_NEAR(out.setpoints[ev][0].p_kw, -out.setpoints[b][0].p_kw, 1e-4);  // p0 on the plan
+
+  // A load 15 kW above the plan over the whole horizon: the same battery discharge with and
+  // without the terminal term (the EV kept at the same power).
+  Scene t;
+  t.add_load("office", 35.0, 0.0, true, 30);
+  t.add_bess("bess", 300, 150, 0.5);
+  t.copper_plate();
+  t.p_disp = 20.0;
+  std::fill(t.plan.begin(), t.plan.end(), 20.0);
+  c.instance.w.terminal = 0.0;
+  MpcController without(c);
+  ControllerOutput o1 = t.output();
+  without.compute(t.input(), o1);
+  c.instance.w = Weights{};
+  MpcController with(c);
+  ControllerOutput o2 = t.output();
+  with.compute(t.input(), o2);
+  EXPECT_NEAR(o1.setpoints[1][0].p_kw, -15.0, 1e-6);
+  EXPECT_NEAR(o2.setpoints[1][0].p_kw, -15.0, 1e-6);
+  for (double e : with.last().solution.period_error_kwh) EXPECT_NEAR(e, 0.0, 1e-7);
+}
+
 
 TEST(RtMpcController, RecordsItsInstancesForReplay) {
   const auto dir = std::filesystem::temp_directory_path() / ("rt_mpc_rec_" + std::to_string(::getpid()));
