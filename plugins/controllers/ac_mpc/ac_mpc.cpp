@@ -29,15 +29,17 @@ class AcMpc final : public evgrid::Controller {
     return all;
   }
 
-  explicit AcMpc(const evgrid::ParamSet& ps) : mpc_(config_from(ps)) {}
+  explicit AcMpc(const evgrid::ParamSet& ps) : ps_(ps), mpc_(config_from(ps)) {}
 
   void init(const evgrid::RunInfo& run, std::span<const evgrid::DeviceDescription> devices) override {
+    evgrid::rt_mpc::check_horizon(ps_, run);
     mpc_.init(run, devices);
   }
 
   void compute(const evgrid::ControllerInput& in, evgrid::ControllerOutput& out) override { mpc_.compute(in, out); }
 
  private:
+  evgrid::ParamSet ps_;
   evgrid::ac_mpc::AcMpcController mpc_;
 };
 

@@ -1,5 +1,6 @@
 // Controller plugin `rt_mpc`: the seed paper's real-time MPC (Section III-B), an LP solved every
-// control step over the rest of the current dispatch period, with Ipopt or Clp. See README.md.
+// control step over the rest of the current dispatch period (or, with `horizon_s`, a receding
+// horizon over the next periods of the plan too), with Ipopt or Clp. See README.md.
 #include <evgrid/sdk.hpp>
 
 #include "mpc_controller.hpp"
@@ -14,13 +15,18 @@ class RtMpc final : public evgrid::Controller {
  public:
   static std::vector<evgrid::ParamSpec> parameters() { return evgrid::rt_mpc::mpc_parameters(); }
 
-  explicit RtMpc(const evgrid::ParamSet& ps) : mpc_(config_from(ps)) {}
+  explicit RtMpc(const evgrid::ParamSet& ps) : ps_(ps), mpc_(config_from(ps)) {}
+
+  void init(const evgrid::RunInfo& run, std::span<const evgrid::DeviceDescription>) override {
+    evgrid::rt_mpc::check_horizon(ps_, run);
+  }
 
   void compute(const evgrid::ControllerInput& in, evgrid::ControllerOutput& out) override {
     mpc_.compute(in, out);
   }
 
  private:
+  evgrid::ParamSet ps_;
   MpcController mpc_;
 };
 
