@@ -12,11 +12,13 @@ scenarios=("${@:3}")
 [[ ${#scenarios[@]} -eq 0 ]] && scenarios=(ell-day1 ell-congested eulv-evening)
 runs=()
 for sc in "${scenarios[@]}"; do
-  for c in uncontrolled rule_based edf llf round_robin equal_share rt_mpc rt_mpc:ignore ac_mpc; do
+  for c in uncontrolled rule_based edf llf round_robin equal_share rt_mpc rt_mpc:ignore rt_mpc:receding ac_mpc; do
     name=${c%%:*}
     extra=(--controller "$name")
     # rt_mpc keeps the scenario's [controller] table (Clp); grid = "ignore" is the grid-unaware variant
     [[ $c == rt_mpc:ignore ]] && extra+=(--set controller.grid=ignore)
+    # the receding horizon: 15 minutes (three dispatch periods) with forecasts as far
+    [[ $c == rt_mpc:receding ]] && extra+=(--set controller.horizon_s=900 --set clock.forecast_horizon_s=900)
     # ac_mpc starts from its defaults: give it the scenario's voltage margin, as rt_mpc has it
     # (eulv-evening sets 0.009 pu, scenarios/eulv-evening.toml; the others keep the default)
     if [[ $c == ac_mpc ]]; then

@@ -478,17 +478,47 @@ Formulation build_lp(const MpcInstance& x, bool relaxed, const BuildOptions& opt
 
   // --- Grid: voltages, line currents, GCP transformer polygon.
   if (x.grid_valid && !opt.p0_variables) {
+    // Most voltage and current rows of a large feeder cannot bind within the port columns'
+    // bounds. A row that is redundant with room to spare is counted as dropped without building
+    // its terms (Builder::row would drop it too: its own test, on the same sums in another
+    // order, differs from this one by round-off, far below the room asked for here).
+    auto clearly_redundant = [&](const double* a, int j, double base, double lo, double hi) {
+      double c = base, amin = 0.0, amax = 0.0;
+      for (int d = 0; d < n; ++d) {
+        const std::size_t q = static_cast<std::size_t>(d) * Hs + static_cast<std::size_t>(j);
+        c += a[d] * (x.fixed_p[q] + ev_const[q]) + a[n + d] * x.fixed_q[q];
+        for (int pq = 0; pq < 2; ++pq) {
+          const int col = (pq == 0 ? L.port_p : L.port_q)[q];
+          const double v = a[pq * n + d];
+          if (col < 0 || v == 0.0) continue;
+          amin += v > 0 ? v * lp.col_lo[static_cast<std::size_t>(col)] : v * lp.col_hi[static_cast<std::size_t>(col)];
+          amax += v > 0 ? v * lp.col_hi[static_cast<std::size_t>(col)] : v * lp.col_lo[static_cast<std::size_t>(col)];
+        }
+      }
+      const double room = 1e-6 * (1.0 + std::abs(c) + std::abs(amin) + std::abs(amax));
+      return amin >= lo - c + room && amax <= hi - c - room;
+    };
     for (int j = 0; j < H; ++j) {
       for (int r = 0; r < x.n_v; ++r) {
+        const double* a = &x.A_v[static_cast<std::size_t>(r) * nc];
+        if (clearly_redundant(a, j, x.b_v[r], x.v_min[r], x.v_max[r])) {
+          ++b.dropped_;
+          continue;
+        }
         Terms t;
         double c = x.b_v[r];
-        grid_expr(&x.A_v[static_cast<std::size_t>(r) * nc], j, t, c);
+        grid_expr(a, j, t, c);
         b.row(std::move(t), x.v_min[r] - c, x.v_max[r] - c, key(kRowV, r, k0 + j), x.w.slack_v);
       }
       for (int r = 0; r < x.n_i; ++r) {
+        const double* a = &x.A_i[static_cast<std::size_t>(r) * nc];
+        if (clearly_redundant(a, j, x.b_i[r], -kInfinity, x.i_max[r])) {
+          ++b.dropped_;
+          continue;
+        }
         Terms t;
         double c = x.b_i[r];
-        grid_expr(&x.A_i[static_cast<std::size_t>(r) * nc], j, t, c);
+        grid_expr(a, j, t, c);
         b.row(std::move(t), -kInfinity, x.i_max[r] - c, key(kRowI, r, k0 + j), x.w.slack_i);
       }
       if (std::isfinite(x.s_max_kva)) {
