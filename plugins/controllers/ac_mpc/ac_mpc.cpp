@@ -33,6 +33,9 @@ class AcMpc final : public evgrid::Controller {
 
   void init(const evgrid::RunInfo& run, std::span<const evgrid::DeviceDescription> devices) override {
     evgrid::rt_mpc::check_horizon(ps_, run);
+    if (run.network == nullptr)
+      ps_.fail("plugin", "ac_mpc solves the grid's AC power-flow equations; expected an AC grid ([grid] model = "
+                         "\"file\"), not the copper plate (use rt_mpc there)");
     mpc_.init(run, devices);
   }
 

@@ -109,8 +109,9 @@ inline void check_horizon(const evgrid::ParamSet& ps, const evgrid::RunInfo& run
                            (run.forecast_horizon_s > 0 ? "[clock] forecast_horizon_s = " + seconds(run.forecast_horizon_s) + " s"
                                                        : std::string("the rest of the dispatch period ([clock] forecast_horizon_s = 0)")) +
                            "; expected [clock] forecast_horizon_s >= " + seconds(need) +
-                           " (e.g. --set clock.forecast_horizon_s=" + seconds(need) +
-                           ") or horizon_s <= dispatch_period_s = " + seconds(run.dispatch_period_s));
+                           " (horizon_s in whole control steps of " + seconds(run.dt_ctrl_s) +
+                           " s; e.g. --set clock.forecast_horizon_s=" + seconds(need) +
+                           ") or horizon_s <= [clock] dispatch_period_s = " + seconds(run.dispatch_period_s));
 }
 
 }  // namespace evgrid::rt_mpc
