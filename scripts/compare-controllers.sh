@@ -2,7 +2,7 @@
 # Runs every shipped controller on the comparison scenarios and prints the table of
 # docs/controllers.md (evgrid compare). Each run has its own no-control counterfactual.
 #   bash scripts/compare-controllers.sh [path/to/evgrid] [work dir] [scenario ...]
-# (default scenarios: ell-day1 ell-congested eulv-evening; ac_mpc on eulv-evening takes ~30 min)
+# (default scenarios: ell-day1 ell-congested eulv-evening; ac_mpc on eulv-evening took 49 min here)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 EVGRID=$(realpath "${1:-build/release/bin/evgrid}")
