@@ -103,7 +103,8 @@ TEST(Overrides, BadSetValuesNameTheArgument) {
            {"controller.horizon_s=900",
             "--set controller.horizon_s=900: controller (plugin rt_mpc): horizon_s: a receding horizon of 900 s reaches "
             "beyond the forecasts, which cover the rest of the dispatch period ([clock] forecast_horizon_s = 0); expected "
-            "[clock] forecast_horizon_s >= 900 (e.g. --set clock.forecast_horizon_s=900)"},
+            "[clock] forecast_horizon_s >= 900 (horizon_s in whole control steps of 30 s; e.g. --set "
+            "clock.forecast_horizon_s=900)"},
            {"devices.bess1.soc_init=0.95", "--set devices.bess1.soc_init=0.95: devices.bess1 (plugin bess): soc_init: must be inside"},
        }) {
     const std::string msg = error_of(kDay1, set({c.kv}));
