@@ -194,7 +194,15 @@ class AcGrid final : public GridBackend {
     // Every channel from the node voltages (grid::channel_value): a meter reads the total power
     // drawn at its node, the devices' and the grid file's loads' there (a household's smart
     // meter), to the load flow's tolerance.
-    for (std::size_t c = 0; c < channels_.size(); ++c) sums[c] += grid::channel_value(model_, channels_[c], v_scratch_);
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      if (channels_[c].kind != MeasurementChannel::Kind::Power) {
+        sums[c] += grid::channel_value(model_, channels_[c], v_scratch_);
+        continue;
+      }
+      std::complex<double> inj{};  // as channel_value: -V conj((Y V)_node) / 1000
+      for (const auto& [col, y] : meter_row_[c]) inj += y * v_scratch_[static_cast<std::size_t>(col)];
+      sums[c] += -v_scratch_[static_cast<std::size_t>(channels_[c].node)] * std::conj(inj) / 1000.0;
+    }
   }
 
   void node_voltages(std::vector<std::complex<double>>& v) const override { v = pf_->node_voltages(); }
@@ -284,6 +292,13 @@ class AcGrid final : public GridBackend {
       add("pmu_buses", bus, [&](const std::string& b) { return grid::pmu_channels(model_, b, accuracy(ms.voltage), accuracy(ms.current)); });
     for (const std::string& bus : ms.power_buses)
       add("power_buses", bus, [&](const std::string& b) { return grid::meter_channels(model_, b, accuracy(ms.power)); });
+    // A meter's node row of Y, once: grid::channel_value would scan every entry of Y for it at
+    // every physics step.
+    meter_row_.assign(channels_.size(), {});
+    for (std::size_t c = 0; c < channels_.size(); ++c)
+      if (channels_[c].kind == MeasurementChannel::Kind::Power)
+        for (const auto& e : model_.y)
+          if (e.row == channels_[c].node) meter_row_[c].emplace_back(e.col, e.y);
   }
 
   struct Port {
@@ -311,6 +326,7 @@ class AcGrid final : public GridBackend {
   double s_max_kva_ = kInf;
   NetworkModel model_;
   std::vector<MeasurementChannel> channels_;
+  std::vector<std::vector<std::pair<int, std::complex<double>>>> meter_row_;  // per channel (meters only)
   mutable std::vector<std::complex<double>> v_scratch_;
   std::unique_ptr<grid::PowerFlow> model_pf_;  // the controller's model, at the estimated state
 };

@@ -2,9 +2,7 @@
 #include "ac_mpc_controller.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 
 #include <Eigen/Dense>
@@ -22,12 +20,6 @@ constexpr std::uint64_t kVre = 200, kVim = 201, kRowP = 210, kRowQ = 211, kRowP0
 
 std::uint64_t vkey(std::uint64_t kind, int node, std::int64_t step) {
   return (kind << 56) | ((static_cast<std::uint64_t>(node) & 0xffffffu) << 32) | (static_cast<std::uint64_t>(step) & 0xffffffffu);
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
 }
 
 /// |sum_t coef_t v_t|^2 / scale as quadratic terms over the (re, im) columns of the kept nodes.
@@ -51,10 +43,7 @@ void magnitude_terms(const LinearMap& f, const std::vector<int>& col_re, const s
 
 }  // namespace
 
-AcMpcController::AcMpcController(AcConfig cfg) : cfg_(std::move(cfg)), lp_([&] {
-  rt_mpc::ControllerConfig c = cfg_.lp;
-  return c;
-}()) {}
+AcMpcController::AcMpcController(AcConfig cfg) : cfg_(std::move(cfg)), lp_(cfg_.lp) {}
 
 void AcMpcController::init(const RunInfo& run, std::span<const DeviceDescription> devices) {
   model_ = run.network;
@@ -127,14 +116,15 @@ bool AcMpcController::solve_ac(const ControllerInput& in, const rt_mpc::MpcInsta
   // Limits per node (pu), from the grid model's rows, with rt_mpc's margins.
   if (node_limits_.empty() && in.grid_model != nullptr) {
     const LinearGridModel& g = *in.grid_model;
+    std::map<std::string, std::pair<double, double>> v_limits;  // "bus.a" -> limits, pu
     for (std::size_t r = 0; r < g.v_rows.size() && r < g.v_min_pu.size(); ++r)
-      v_limits_[g.v_rows[r]] = {g.v_min_pu[r], g.v_max_pu[r]};
+      v_limits[g.v_rows[r]] = {g.v_min_pu[r], g.v_max_pu[r]};
     node_limits_.assign(N, {kNaN, kNaN});
     for (std::size_t i = 0; i < N; ++i) {
       const auto& nd = m.nodes[i];
       if (nd.number < 1 || nd.number > 3) continue;
-      const auto it = v_limits_.find(nd.bus + "." + static_cast<char>('a' + nd.number - 1));
-      if (it != v_limits_.end()) node_limits_[i] = it->second;
+      const auto it = v_limits.find(nd.bus + "." + static_cast<char>('a' + nd.number - 1));
+      if (it != v_limits.end()) node_limits_[i] = it->second;
     }
   }
   std::vector<bool> is_source(N, false);
@@ -226,6 +216,14 @@ bool AcMpcController::solve_ac(const ControllerInput& in, const rt_mpc::MpcInsta
       row.quad.emplace_back(ea, fb, -G);
     }
   };
+  // Re and Im of y v_b at step j as linear terms of (e_b, f_b).
+  auto current_term = [&](std::size_t j, int b, Complex y, Qcqp::Row& rp, Qcqp::Row& rq) {
+    const int eb = ce[j][static_cast<std::size_t>(b)], fb = cf[j][static_cast<std::size_t>(b)];
+    rp.lin.emplace_back(eb, y.real());
+    rp.lin.emplace_back(fb, -y.imag());
+    rq.lin.emplace_back(eb, y.imag());
+    rq.lin.emplace_back(fb, y.real());
+  };
   std::array<Complex, 3> e_pu{};
   for (std::size_t p = 0; p < 3; ++p) {
     const int s = m.source_nodes[p];
@@ -253,31 +251,18 @@ bool AcMpcController::solve_ac(const ControllerInput& in, const rt_mpc::MpcInsta
           break;
         }
         case ReducedNetwork::Kind::ZeroInjection:
-          for (const auto& [b, y] : net_.y[a]) {
-            rp.lin.emplace_back(ce[j][static_cast<std::size_t>(b)], y.real());
-            rp.lin.emplace_back(cf[j][static_cast<std::size_t>(b)], -y.imag());
-            rq.lin.emplace_back(ce[j][static_cast<std::size_t>(b)], y.imag());
-            rq.lin.emplace_back(cf[j][static_cast<std::size_t>(b)], y.real());
-          }
+          for (const auto& [b, y] : net_.y[a]) current_term(j, b, y, rp, rq);
           break;
         case ReducedNetwork::Kind::Source: {
           std::size_t p = 0;
           while (p < 3 && net_.source[p] != static_cast<int>(a)) ++p;
           Complex rhs{};
-          for (const auto& [b, y] : net_.y[a]) {
-            rp.lin.emplace_back(ce[j][static_cast<std::size_t>(b)], y.real());
-            rp.lin.emplace_back(cf[j][static_cast<std::size_t>(b)], -y.imag());
-            rq.lin.emplace_back(ce[j][static_cast<std::size_t>(b)], y.imag());
-            rq.lin.emplace_back(cf[j][static_cast<std::size_t>(b)], y.real());
-          }
+          for (const auto& [b, y] : net_.y[a]) current_term(j, b, y, rp, rq);
           for (std::size_t r = 0; r < 3; ++r) {
             const int sb = net_.source[r];
             if (sb < 0) continue;
             const Complex y = net_.ysc[p * 3 + r];
-            rp.lin.emplace_back(ce[j][static_cast<std::size_t>(sb)], y.real());
-            rp.lin.emplace_back(cf[j][static_cast<std::size_t>(sb)], -y.imag());
-            rq.lin.emplace_back(ce[j][static_cast<std::size_t>(sb)], y.imag());
-            rq.lin.emplace_back(cf[j][static_cast<std::size_t>(sb)], y.real());
+            current_term(j, sb, y, rp, rq);
             rhs += y * e_pu[r];
           }
           rp.lo = rp.hi = rhs.real();
@@ -493,7 +478,6 @@ bool AcMpcController::solve_ac(const ControllerInput& in, const rt_mpc::MpcInsta
     last_.p0_kw[j] = res.x[static_cast<std::size_t>(L.p0_var[j])];
     last_.q0_kvar[j] = res.x[static_cast<std::size_t>(L.q0_var[j])];
   }
-  (void)num;
   return true;
 }
 

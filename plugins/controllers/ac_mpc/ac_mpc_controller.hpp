@@ -73,7 +73,6 @@ class AcMpcController {
   const NetworkModel* model_ = nullptr;
   ReducedNetwork net_;
   std::vector<std::vector<int>> dev_kept_;   ///< per device: the kept nodes it draws from
-  std::map<std::string, std::pair<double, double>> v_limits_;  ///< "bus.a" -> limits, pu
   std::vector<std::pair<double, double>> node_limits_;         ///< per network node (NaN: none)
   std::set<int> watch_nodes_;                                  ///< eliminated nodes with a limit row
   std::set<std::pair<int, int>> watch_branches_;               ///< (branch, terminal) with a limit row
