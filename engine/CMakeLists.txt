@@ -8,4 +8,5 @@ add_subdirectory(src/plan)
 
 add_subdirectory(src/core)
 add_subdirectory(src/msg)
+add_subdirectory(src/study)
 add_subdirectory(src/cli)

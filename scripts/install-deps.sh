@@ -20,6 +20,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # network namespaces for the two-process LCM test
   iproute2 util-linux
+  # studies on a cluster: a single-node Slurm cluster on localhost for the study tests
+  # (scripts/slurm-local.sh)
+  slurm-wlm munge
+  # report tests: headless browser (scripts/browser-check.sh)
+  chromium
 )
 
 SUDO=""

@@ -51,3 +51,4 @@ add_test(NAME evgrid_sdk_end_to_end
           ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
 set_tests_properties(evgrid_sdk_end_to_end PROPERTIES LABELS "integration;sdk" PROCESSORS 2 TIMEOUT 600
   ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER};CC=${CMAKE_C_COMPILER}")
+add_subdirectory(study)

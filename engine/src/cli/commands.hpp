@@ -14,6 +14,7 @@ void register_plan_command(CLI::App& app);
 void register_new_command(CLI::App& app);
 void register_forecast_command(CLI::App& app);
 void register_compare_command(CLI::App& app);
+void register_study_command(CLI::App& app);
 
 /// Prints "evgrid: <message>" to stderr and throws CLI::RuntimeError(code).
 [[noreturn]] void fail(const std::string& message, int code = 1);

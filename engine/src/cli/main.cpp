@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   evgrid::cli::register_new_command(app);
   evgrid::cli::register_forecast_command(app);
   evgrid::cli::register_compare_command(app);
+  evgrid::cli::register_study_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# `evgrid study` end to end on this machine (docs/studies.md): EVGRID ($1), work dir $2, run from
+# the source tree. A small stochastic study (tiny-study.toml: 3 controllers x 5 replicates on
+# tiny.toml) run with 2 jobs, run again (nothing new), interrupted and resumed, and with 1 job:
+# the deterministic summaries must be equal; replicates must differ and arms share inputs;
+# a failing run is recorded without stopping the study; bad study files are refused with
+# FILE:LINE.
+set -u
+EVGRID=$1
+WORK=$2
+HERE=tests/integration/study
+rm -rf "$WORK" && mkdir -p "$WORK"
+fails=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fails=$((fails + 1)); else echo "ok: $1"; fi; }
+det() {  # the deterministic part of a summary.json (timing removed)
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); [a.pop('timing') for a in j['arms'].values()]; print(json.dumps(j, sort_keys=True))" "$1"
+}
+
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/a" --jobs 2 > "$WORK/a.out" 2> "$WORK/a.err"
+check "study run exits 0" "[ $? -eq 0 ]"
+check "every run has its run directory" "[ \$(ls -d '$WORK'/a/runs/*/* | wc -l) -eq 15 ]"
+check "summary.json, summary.csv and report.html are written" "[ -s '$WORK/a/summary.json' ] && [ -s '$WORK/a/summary.csv' ] && [ -s '$WORK/a/report.html' ]"
+check "summary.json holds every arm with CIs" "python3 -c \"
+import json; j=json.load(open('$WORK/a/summary.json'))
+assert set(j['arms']) == {'uncontrolled', 'rule_based', 'rt_mpc'}
+for a in j['arms'].values():
+    assert a['finished'] == 5 and a['failed'] == 0
+    m = a['metrics']['controller.tracking.rmse_kw']
+    assert m['n'] == 5 and m['ci95'][0] <= m['mean'] <= m['ci95'][1], m
+    assert 'timing.wall_s' in a['timing'] and 'timing.wall_s' not in a['metrics']
+p = j['paired']['rt_mpc']['controller.tracking.rmse_kw']
+assert p['n'] == 5 and p['ci95'][0] <= p['mean_diff'] <= p['ci95'][1] and 0 < p['p_value'] <= 1, p
+assert 'uncontrolled' not in j['paired'] and j['study']['complete']
+\""
+check "the summary table is printed" "grep -q '^| rt_mpc | 5 |' '$WORK/a.out'"
+check "progress lines name the runs" "grep -q 'finished rt_mpc/004' '$WORK/a.err'"
+
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/a" --jobs 2 > /dev/null 2> "$WORK/a2.err"
+check "a second run does no new run" "grep -q '15 runs, 15 already finished, 0 to run' '$WORK/a2.err'"
+
+# Replicates differ, arms share inputs: the EV sessions (id, arrival, energy asked).
+sess() { cut -d, -f1-4 "$1" | sort | md5sum; }
+check "replicates get different EV sessions" "[ \"\$(sess '$WORK/a/runs/uncontrolled/000/sessions.csv')\" != \"\$(sess '$WORK/a/runs/uncontrolled/001/sessions.csv')\" ]"
+check "the arms of a replicate get the same EV sessions" "[ \"\$(sess '$WORK/a/runs/uncontrolled/002/sessions.csv')\" = \"\$(sess '$WORK/a/runs/rt_mpc/002/sessions.csv')\" ]"
+check "the arms of a replicate get the same seed" "[ \"\$(grep '^seed' '$WORK/a/runs/rule_based/003/scenario.toml')\" = \"\$(grep '^seed' '$WORK/a/runs/rt_mpc/003/scenario.toml')\" ]"
+
+# Changing the study redoes only what changed (the resolved scenario's hash).
+cp -r "$WORK/a" "$WORK/a6"  # a moved study folder keeps its finished runs
+sed 's/^replicates = 5/replicates = 6/' $HERE/tiny-study.toml > $HERE/.tiny-study-6.toml
+"$EVGRID" study run $HERE/.tiny-study-6.toml -o "$WORK/a6" --jobs 2 > /dev/null 2> "$WORK/a3.err"
+check "one more replicate runs only its runs" "grep -q '18 runs, 15 already finished, 3 to run' '$WORK/a3.err'"
+sed 's/set = { "controller.plugin" = "uncontrolled" }/set = { "controller.plugin" = "uncontrolled", "devices.bess1.soc_init" = 0.6 }/' $HERE/tiny-study.toml > $HERE/.tiny-study-6.toml
+"$EVGRID" study run $HERE/.tiny-study-6.toml -o "$WORK/a6" --jobs 2 > /dev/null 2> "$WORK/a4.err"
+check "a changed arm reruns that arm only" "grep -q '15 runs, 10 already finished, 5 to run' '$WORK/a4.err'"
+rm -f $HERE/.tiny-study-6.toml
+
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/b" --jobs 1 > /dev/null 2>&1
+check "a --jobs 1 study gives the same deterministic summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/b/summary.json' | md5sum)\" ]" 
+
+# Interrupted (SIGINT after the first runs finished), then resumed.
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/c" --jobs 2 > /dev/null 2> "$WORK/c1.err" &
+pid=$!
+for _ in $(seq 1 200); do
+  [ "$(ls "$WORK"/c/runs/*/*/metrics.json 2>/dev/null | wc -l)" -ge 4 ] && break
+  sleep 0.1
+done
+kill -INT $pid
+wait $pid
+rc=$?
+check "an interrupted study exits 130" "[ $rc -eq 130 ]"
+check "an interrupted study writes no summary" "[ ! -e '$WORK/c/summary.json' ]"
+check "the interruption is reported" "grep -q 'run the same command again to resume' '$WORK/c1.err'"
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/c" --jobs 2 > /dev/null 2> "$WORK/c2.err"
+check "the resumed study skips the finished runs" "grep -Eq '15 runs, ([4-9]|1[0-4]) already finished' '$WORK/c2.err'"
+check "an interrupted and resumed study gives the same deterministic summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/c/summary.json' | md5sum)\" ]"
+
+# `study report` rebuilds the same summary.
+cp "$WORK/a/summary.json" "$WORK/a-summary.json"
+"$EVGRID" study report "$WORK/a" > /dev/null
+check "study report rebuilds the summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/a-summary.json' | md5sum)\" ]"
+
+# A run that fails (the trace covers one day, the arm asks for two) is recorded; the others run.
+"$EVGRID" study run $HERE/failing-study.toml -o "$WORK/f" --jobs 2 > "$WORK/f.out" 2> "$WORK/f.err"
+rc=$?
+check "a study with failed runs exits 1" "[ $rc -eq 1 ]"
+check "the failed runs are recorded with their error" "grep -q 'does not cover the run' '$WORK/f/runs/two_days/000/study-run.json'"
+check "the failure is reported with the run's name" "grep -q 'FAILED two_days/001' '$WORK/f.err'"
+check "the other arm's runs finished" "python3 -c \"
+import json; j=json.load(open('$WORK/f/summary.json'))
+assert j['arms']['one_day']['finished'] == 2 and j['arms']['two_days']['failed'] == 2 and not j['study']['complete']
+\""
+
+# Bad study files: FILE:LINE and what was expected; nothing is run.
+for f in $HERE/bad/*.toml; do
+  want=$(sed -n 's/^# expect: //p' "$f")
+  "$EVGRID" study run "$f" -o "$WORK/bad" > /dev/null 2> "$WORK/bad.err"
+  rc=$?
+  check "$(basename "$f") exits 2" "[ $rc -eq 2 ]"
+  printf '%s\n' "$want" > "$WORK/want.txt"
+  check "$(basename "$f") says: $want" "grep -qF -f '$WORK/want.txt' '$WORK/bad.err' || { cat '$WORK/bad.err'; false; }"
+  check "$(basename "$f") runs nothing" "[ ! -e '$WORK/bad/runs' ]"
+done
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/a" --jobs 2 > /dev/null 2>&1
+sed 's/^name = "tiny"/name = "other"/' $HERE/tiny-study.toml > $HERE/.other-study.toml
+"$EVGRID" study run $HERE/.other-study.toml -o "$WORK/a" > /dev/null 2> "$WORK/other.err"
+check "a folder of another study is refused" "grep -q \"holds study 'tiny', not 'other'\" '$WORK/other.err'"
+rm -f $HERE/.other-study.toml
+
+echo "$fails failure(s)"
+[ $fails -eq 0 ]
