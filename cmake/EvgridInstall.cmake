@@ -7,7 +7,7 @@
 #   P/include/evgrid/...               the public headers of what libevgrid.so holds
 #   P/lib/cmake/evgrid/                evgridConfig.cmake, evgridConfigVersion.cmake,
 #                                      evgridTargets*.cmake, EvgridPlugin.cmake
-#   P/share/evgrid/{grids,traces,scenarios}
+#   P/share/evgrid/{grids,traces,scenarios,studies}
 #
 # The evgrid command finds its plugins in <dir of the binary>/../lib/evgrid/plugins and its data
 # in <dir of the binary>/../share/evgrid; <build>/bin/evgrid finds the same folders in the build
@@ -18,7 +18,7 @@ include(CMakePackageConfigHelpers)
 set(EVGRID_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/evgrid")
 set(EVGRID_INSTALL_PLUGINDIR "${CMAKE_INSTALL_LIBDIR}/evgrid/plugins")
 set(EVGRID_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/evgrid")
-set(EVGRID_DATA_FOLDERS grids traces scenarios)
+set(EVGRID_DATA_FOLDERS grids traces scenarios studies)
 
 # The plugin API version, from the header that defines it.
 file(STRINGS "${PROJECT_SOURCE_DIR}/engine/include/evgrid/plugin.h" _api_line
@@ -62,11 +62,13 @@ install(FILES
   "${PROJECT_SOURCE_DIR}/cmake/EvgridPlugin.cmake"
   DESTINATION "${EVGRID_INSTALL_CMAKEDIR}")
 
-# --- Data: grids, traces, scenarios ----------------------------------------------------------
+# --- Data: grids, traces, scenarios, studies ----------------------------------------------------------
 # Installed whole (about 16 MB): the shipped scenarios refer to ../grids and ../traces, and a
 # scenario elsewhere finds them through the data search path (docs/scenarios.md).
 foreach(_d ${EVGRID_DATA_FOLDERS})
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_d}" DESTINATION "${EVGRID_INSTALL_DATADIR}")
+  # (never a cache of generated inputs: SUMO sessions, forecast ensembles)
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_d}" DESTINATION "${EVGRID_INSTALL_DATADIR}"
+          PATTERN ".evgrid-cache" EXCLUDE)
 endforeach()
 
 # The build tree's data folder: links to the source folders, made at configure time.

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -238,7 +239,7 @@ RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const st
     children[pid] = Child{i, std::chrono::steady_clock::now()};
   };
 
-  auto end_child = [&](pid_t pid, int status, bool stopping) {
+  auto end_child = [&](pid_t pid, int status, const rusage& ru, bool stopping) {
     const Child c = children.at(pid);
     children.erase(pid);
     const RunSpec& r = runs[c.run];
@@ -246,6 +247,9 @@ RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const st
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.t0).count();
     json rec = json::parse(read_text(dir / "study-run.json"));
     rec["wall_s"] = wall;
+    rec["cpu_s"] = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                   1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    rec["max_rss_mb"] = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kB
     const std::string name = s.arms[r.arm].name + "/" + replicate_name(r.replicate);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && run_status(out, r, hashes[c.run]) == "finished";
     if (WIFEXITED(status)) rec["exit_code"] = WEXITSTATUS(status);
@@ -293,9 +297,10 @@ RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const st
     while (next < todo.size() && static_cast<int>(children.size()) < o.jobs && g_signal == 0)
       start_child(todo[next++]);
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    rusage ru{};
+    const pid_t pid = wait4(-1, &status, WNOHANG, &ru);
     if (pid > 0) {
-      end_child(pid, status, false);
+      end_child(pid, status, ru, false);
       continue;
     }
     bar(false);
@@ -310,8 +315,9 @@ RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const st
     for (const auto& [pid, c] : children) kill(-pid, SIGTERM);
     while (!children.empty()) {
       int status = 0;
-      const pid_t pid = waitpid(-1, &status, 0);
-      if (pid > 0) end_child(pid, status, true);
+      rusage ru{};
+      const pid_t pid = wait4(-1, &status, 0, &ru);
+      if (pid > 0) end_child(pid, status, ru, true);
       else if (errno != EINTR) break;
     }
   }

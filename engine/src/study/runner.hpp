@@ -4,7 +4,8 @@
 // Each run DIR/runs/<arm>/<replicate>/ gets, besides what `evgrid run` writes:
 //   run.log         the child's stdout and stderr;
 //   study-run.json  {"arm", "replicate", "seed", "start", "hash", "status", "exit_code" | "signal",
-//                    "wall_s", "error", "command"} written by the runner when the child ended.
+//                    "wall_s", "cpu_s", "max_rss_mb" (the child's peak resident memory), "error",
+//                    "command"} written by the runner when the child ended.
 // A run counts as finished when its metrics.json says "status": "finished" and its
 // scenario.toml is the resolved scenario the study expects now (same hash): a run of an older
 // version of the study (another parameter, seed, base file) is redone, a finished one is never
