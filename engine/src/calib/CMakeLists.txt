@@ -5,7 +5,6 @@ add_library(evgrid_calib STATIC
   data.cpp
   fit_util.cpp
   calibrate_pv.cpp
-  load_model.cpp
   calibrate_load.cpp
   synthetic.cpp)
 target_include_directories(evgrid_calib PUBLIC ${PROJECT_SOURCE_DIR}/engine/include)

@@ -88,24 +88,21 @@ void register_forecast_command(CLI::App& app) {
       const int off = *f.offset_minutes;
       const double t0 = f.wall_s - off * 60.0;
       std::unique_ptr<io::TimeSeries> temp;
-      std::size_t tcol = 0;
       if (m.temperature_ref_c) {
         if (l_temp->empty()) fail("forecast load: the model has a temperature term; expected --temp-from WEATHER.csv", 2);
         io::TraceReadOptions o;
         o.required_columns = {"temp_air_c"};
         temp = std::make_unique<io::TimeSeries>(io::read_timeseries_csv(*l_temp, o));
-        tcol = temp->column("temp_air_c");
       }
+      const io::TimeSeries fc = calib::load_forecast(m, t0, *l_days, *l_step, off, temp.get());
       std::ofstream out(*l_out);
       if (!out) fail("forecast load: cannot write " + *l_out);
       out << "# load forecast from the fitted model " << *l_model << " (evgrid forecast load)\ntime,p_kw,q_kvar\n";
-      const auto n = static_cast<std::size_t>(std::llround(*l_days * 86400.0 / *l_step)) + 1;
+      const std::size_t n = fc.size();
       char b[64];
       for (std::size_t i = 0; i < n; ++i) {
-        const double t = t0 + static_cast<double>(i) * *l_step;
-        const double ta = temp ? temp->value_at(tcol, t) : 0.0;
-        std::snprintf(b, sizeof b, ",%.4f,%.4f\n", m.p_kw_at(t, off, ta), m.q ? m.q_kvar(t + 60.0 * off, ta) : 0.0);
-        out << io::format_iso8601(t, off) << b;
+        std::snprintf(b, sizeof b, ",%.4f,%.4f\n", fc.values(0)[i], fc.values(1)[i]);
+        out << io::format_iso8601(fc.times()[i], off) << b;
       }
       if (!out.flush()) fail("forecast load: write failed for " + *l_out);
       std::printf("wrote %s: %zu samples\n", l_out->c_str(), n);

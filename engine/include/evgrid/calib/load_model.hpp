@@ -38,6 +38,10 @@
 #include <string>
 #include <vector>
 
+#include "evgrid/io/timeseries.hpp"
+
+// Compiled into evgrid_models (so into libevgrid): evaluating, reading and forecasting with a
+// model needs no Ceres; only its fit (evgrid/calib/calibrate_load.hpp, evgrid_calib) does.
 namespace evgrid::calib {
 
 enum class DayKind { weekday = 0, weekend = 1 };
@@ -96,5 +100,16 @@ LoadModel read_load_model_file(const std::filesystem::path& path);
 /// a [calibration] header.
 void write_load_model_file(const std::filesystem::path& path, const LoadModel& model,
                            const std::string& calibration_toml = "");
+
+/// The model's day-ahead forecast (what `evgrid forecast load` writes and a scenario's
+/// `[traces.NAME] generate = "load_forecast"` generates): columns p_kw and q_kvar (kW, kvar, load
+/// convention; q_kvar is 0 for a model without a q component) at start_s + i·step_s, i = 0 … n−1,
+/// n = days·86400/step_s + 1 (the last sample is the end of the last day), the day type and hour
+/// on the wall clock at utc_offset_min. `temperature` (a series with a `temp_air_c` column, °C) is
+/// required for a model with a temperature term and ignored otherwise. Deterministic.
+/// Throws evgrid::Error for days < 1, step_s outside [1, 3600] s, or a model with a temperature
+/// term and no temperature series.
+io::TimeSeries load_forecast(const LoadModel& model, double start_s, int days, double step_s, int utc_offset_min,
+                             const io::TimeSeries* temperature = nullptr);
 
 }  // namespace evgrid::calib

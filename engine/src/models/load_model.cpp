@@ -1,4 +1,6 @@
-// The day-type load model: evaluation and its TOML file.
+// The day-type load model: evaluation, its TOML file and its day-ahead forecast. Compiled into
+// evgrid_models (libevgrid), not evgrid_calib: the engine's generated traces (`load_forecast`)
+// evaluate it, and only the fit needs Ceres.
 #include "evgrid/calib/load_model.hpp"
 
 #include <fstream>
@@ -6,13 +8,28 @@
 
 #include <toml++/toml.h>
 
-#include "data.hpp"
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
 #include "evgrid/errors.hpp"
 #include "evgrid/io/time.hpp"
 
 namespace evgrid::calib {
 
-using detail::num;
+namespace {
+/// Shortest text that reads back as v (as evgrid_calib's detail::num).
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  char b[40];
+  for (int prec = 6; prec <= 17; ++prec) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
+}  // namespace
 
 DayKind day_kind(double wall_s) {
   const auto day = static_cast<std::int64_t>(std::floor(wall_s / 86400.0));
@@ -190,6 +207,28 @@ void write_load_model_file(const std::filesystem::path& path, const LoadModel& m
   if (!calibration_toml.empty()) os << "\n[calibration]\n" << calibration_toml << "\n";
   std::ofstream f(path);
   if (!f || !(f << os.str()) || !f.flush()) throw Error(path.string() + ": cannot write the load model file");
+}
+
+io::TimeSeries load_forecast(const LoadModel& m, double start_s, int days, double step_s, int utc_offset_min,
+                             const io::TimeSeries* temperature) {
+  if (days < 1) throw Error("load forecast: days = " + std::to_string(days) + ": expected at least 1");
+  if (!(step_s >= 1.0 && step_s <= 3600.0)) throw Error("load forecast: step_s = " + num(step_s) + ": expected [1, 3600] s");
+  std::size_t tcol = 0;
+  if (m.temperature_ref_c) {
+    if (temperature == nullptr)
+      throw Error("load forecast: the model has a temperature term; expected a temperature (temp_air_c) forecast");
+    tcol = temperature->column("temp_air_c");
+  }
+  const auto n = static_cast<std::size_t>(std::llround(days * 86400.0 / step_s)) + 1;
+  std::vector<double> t(n), p(n), q(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = start_s + static_cast<double>(i) * step_s;
+    const double ta = m.temperature_ref_c ? temperature->value_at(tcol, t[i]) : 0.0;
+    p[i] = m.p_kw_at(t[i], utc_offset_min, ta);
+    q[i] = m.q ? m.q_kvar(t[i] + 60.0 * utc_offset_min, ta) : 0.0;
+  }
+  return io::TimeSeries(std::move(t), {"p_kw", "q_kvar"}, {std::move(p), std::move(q)}, io::Extrapolation::error,
+                        "load forecast");
 }
 
 }  // namespace evgrid::calib
