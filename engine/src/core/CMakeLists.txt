@@ -12,7 +12,8 @@ add_library(evgrid SHARED
   run_files.cpp
   paper_counterfactual.cpp
   pv_params.cpp
-  report.cpp)
+  report.cpp
+  generated_traces.cpp)
 add_library(evgrid::evgrid ALIAS evgrid)
 add_library(evgrid::sdk ALIAS evgrid)
 target_include_directories(evgrid

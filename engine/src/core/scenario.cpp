@@ -9,6 +9,7 @@
 
 #include <toml++/toml.h>
 
+#include "evgrid/calib/load_model.hpp"
 #include "evgrid/io/time.hpp"
 
 namespace evgrid {
@@ -17,6 +18,21 @@ namespace fs = std::filesystem;
 
 std::int64_t Scenario::control_steps() const {
   return static_cast<std::int64_t>(std::llround(days * 86400.0 / dt_ctrl_s));
+}
+
+namespace {
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+std::uint64_t instance_seed(std::uint64_t seed, const std::string& table) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : table) h = (h ^ c) * 1099511628211ULL;
+  return splitmix(seed ^ h);
 }
 
 int Scenario::forecast_steps(int step_in_period) const {
@@ -500,6 +516,150 @@ PluginRef plugin_ref(const Reader& r, PluginHost& host, const toml::table& t,
 }
 
 
+/// `[traces.NAME] generate = "KIND"`: every key checked and resolved into `rt` (the resolved
+/// scenario's table of the trace). `of` of a weather_forecast is checked once every trace is read.
+TraceGenerator trace_generator(const Reader& r, const toml::table& t, const std::string& where, const std::string& name,
+                               const Scenario& sc, toml::table& rt) {
+  TraceGenerator g;
+  g.kind = r.string(t, "generate", where, nullptr, {"weather", "weather_forecast", "office_load", "load_forecast"});
+  std::vector<std::string> keys = {"generate", "seed", "columns", "step_s"};
+  std::vector<std::string> columns;
+  auto num = [&](const char* key, double def, double min, double max) {
+    const double v = r.number(t, key, where, &def, min, max);
+    rt.insert_or_assign(key, v);
+    return v;
+  };
+  if (g.kind == "weather") {
+    keys.insert(keys.end(), {"day_types", "day_type_weights", "latitude_deg", "longitude_deg", "altitude_m",
+                             "linke_turbidity", "t_mean_c"});
+    r.check_keys(t, "[" + where + "] (generate = \"weather\")", keys);
+    const models::WeatherConfig d;
+    g.weather.step_s = num("step_s", d.step_s, 1.0, 3600.0);
+    g.weather.latitude_deg = num("latitude_deg", d.latitude_deg, -90.0, 90.0);
+    g.weather.longitude_deg = num("longitude_deg", d.longitude_deg, -180.0, 180.0);
+    g.weather.altitude_m = num("altitude_m", d.altitude_m, -500.0, 9000.0);
+    g.weather.linke_turbidity = num("linke_turbidity", d.linke_turbidity, 1.0, 10.0);
+    g.weather.t_mean_c = num("t_mean_c", d.t_mean_c, -50.0, 50.0);
+    const toml::node* dt = t.get("day_types");
+    const toml::node* dw = t.get("day_type_weights");
+    if ((dt != nullptr) == (dw != nullptr)) {
+      const std::string msg = "[" + where + "]: " + std::string(dt ? "both 'day_types' and 'day_type_weights'" : "no day types") +
+                              "; expected exactly one of day_types = [\"cloudy\", ...] (one per day) or "
+                              "day_type_weights = {sunny = W1, cloudy = W2, rainy = W3} (each day drawn from them)";
+      if (dt) r.fail(*dw, msg);
+      r.fail(line_of(t), msg);
+    }
+    if (dt != nullptr) {
+      if (!dt->is_array()) r.fail(*dt, where + ".day_types is " + type_of(*dt) + "; expected an array of sunny, cloudy, rainy");
+      toml::array out;
+      for (const toml::node& e : *dt->as_array()) {
+        const std::string* v = r.as_text(e);
+        if (v == nullptr || (*v != "sunny" && *v != "cloudy" && *v != "rainy"))
+          r.fail(e, where + ".day_types: " + (v ? "\"" + *v + "\"" : type_of(e)) + "; expected sunny, cloudy or rainy");
+        g.day_types.push_back(models::day_type_from_string(*v));
+        out.push_back(*v);
+      }
+      if (static_cast<int>(g.day_types.size()) != sc.days)
+        r.fail(*dt, where + ".day_types has " + std::to_string(g.day_types.size()) + " day type(s) for a run of " +
+                        std::to_string(sc.days) + " day(s); expected one per day (or day_type_weights)");
+      rt.insert_or_assign("day_types", std::move(out));
+    } else {
+      if (!dw->is_table())
+        r.fail(*dw, where + ".day_type_weights is " + type_of(*dw) + "; expected {sunny = W1, cloudy = W2, rainy = W3}");
+      const toml::table& wt = *dw->as_table();
+      r.check_keys(wt, where + ".day_type_weights", {"sunny", "cloudy", "rainy"});
+      double sum = 0.0;
+      toml::table out;
+      for (const char* k : {"sunny", "cloudy", "rainy"}) {
+        const toml::node* n = wt.get(k);
+        if (n == nullptr)
+          r.fail(*dw, where + ".day_type_weights: missing '" + std::string(k) +
+                          "'; expected a weight >= 0 for each of sunny, cloudy, rainy (0 for a type that never occurs)");
+        double v = 0.0;
+        if (n->is_integer()) v = static_cast<double>(n->as_integer()->get());
+        else if (n->is_floating_point()) v = n->as_floating_point()->get();
+        else r.fail(*n, where + ".day_type_weights." + k + " is " + type_of(*n) + "; expected a number >= 0");
+        if (!(v >= 0.0) || !std::isfinite(v))
+          r.fail(*n, where + ".day_type_weights." + k + " = " + fmt_num(v) + ": expected a finite weight >= 0");
+        g.day_type_weights.push_back(v);
+        sum += v;
+        out.insert(k, v);
+      }
+      if (!(sum > 0.0)) r.fail(*dw, where + ".day_type_weights: all weights are 0; expected a positive sum");
+      rt.insert_or_assign("day_type_weights", std::move(out));
+    }
+    columns = {"ghi_wm2", "temp_air_c", "ghi_clear_wm2", "kc"};
+  } else if (g.kind == "weather_forecast") {
+    keys.insert(keys.end(), {"of", "smoothing_h", "kc_bias_std", "kc_noise_std", "kc_noise_tau_h", "t_bias_std_k",
+                             "t_noise_std_k"});
+    r.check_keys(t, "[" + where + "] (generate = \"weather_forecast\")", keys);
+    g.of = r.string(t, "of", where, nullptr);
+    rt.insert_or_assign("of", g.of);
+    const models::DayAheadWeatherConfig d;
+    g.forecast.step_s = num("step_s", d.step_s, 1.0, 3600.0);
+    g.forecast.smoothing_h = num("smoothing_h", d.smoothing_h, 1.0, 24.0);
+    g.forecast.kc_bias_std = num("kc_bias_std", d.kc_bias_std, 0.0, 1.0);
+    g.forecast.kc_noise_std = num("kc_noise_std", d.kc_noise_std, 0.0, 1.0);
+    g.forecast.kc_noise_tau_h = num("kc_noise_tau_h", d.kc_noise_tau_h, 1e-3, 48.0);
+    g.forecast.t_bias_std_k = num("t_bias_std_k", d.t_bias_std_k, 0.0, 10.0);
+    g.forecast.t_noise_std_k = num("t_noise_std_k", d.t_noise_std_k, 0.0, 10.0);
+    columns = {"ghi_wm2", "temp_air_c", "ghi_clear_wm2", "kc"};
+  } else if (g.kind == "office_load") {
+    keys.insert(keys.end(), {"peak_kw", "base_fraction", "weekend_fraction", "arrival_h", "departure_h", "ramp_h",
+                             "lunch_dip", "noise_fraction", "noise_tau_s", "power_factor"});
+    r.check_keys(t, "[" + where + "] (generate = \"office_load\")", keys);
+    const io::OfficeLoadOptions d;
+    g.office.step_s = num("step_s", d.step_s, 1.0, 3600.0);
+    g.office.peak_kw = num("peak_kw", d.peak_kw, 0.0, 1e6);
+    g.office.base_fraction = num("base_fraction", d.base_fraction, 0.0, 1.0);
+    g.office.weekend_fraction = num("weekend_fraction", d.weekend_fraction, 0.0, 1.0);
+    g.office.arrival_h = num("arrival_h", d.arrival_h, 0.0, 24.0);
+    g.office.departure_h = num("departure_h", d.departure_h, 0.0, 24.0);
+    g.office.ramp_h = num("ramp_h", d.ramp_h, 0.01, 12.0);
+    g.office.lunch_dip = num("lunch_dip", d.lunch_dip, 0.0, 1.0);
+    g.office.noise_fraction = num("noise_fraction", d.noise_fraction, 0.0, 1.0);
+    g.office.noise_tau_s = num("noise_tau_s", d.noise_tau_s, 1.0, 86400.0);
+    g.office.power_factor = num("power_factor", d.power_factor, 0.01, 1.0);
+    if (!(g.office.arrival_h < g.office.departure_h))
+      r.fail(line_of(t), "[" + where + "]: arrival_h = " + fmt_num(g.office.arrival_h) + " is not before departure_h = " +
+                             fmt_num(g.office.departure_h) + "; expected the office hours' rise before their fall");
+    columns = {"p_kw", "q_kvar"};
+  } else {  // load_forecast
+    keys = {"generate", "columns", "step_s", "model"};
+    if (const toml::node* sn = t.get("seed"))
+      r.fail(*sn, where + ": a load_forecast is the model's deterministic forecast; expected no seed");
+    r.check_keys(t, "[" + where + "] (generate = \"load_forecast\")", keys);
+    g.step_s = num("step_s", 60.0, 1.0, 3600.0);
+    const toml::node* m = t.get("model");
+    if (m == nullptr)
+      r.fail(line_of(t), "[" + where + "]: missing required key 'model'; expected a load model file fitted by "
+                             "`evgrid calibrate load` (e.g. traces/ell/office_a_load_model.toml)");
+    g.model = r.existing_file(*m, where + ".model");
+    const calib::LoadModel lm = calib::read_load_model_file(g.model);  // InputError FILE:LINE of the model file
+    if (lm.temperature_ref_c)
+      r.fail(*m, where + ".model: " + g.model.string() + " has a temperature term (temperature_ref_c); expected a model "
+                     "without one (a generated load forecast has no temperature forecast to read)");
+    rt.insert_or_assign("model", g.model.string());
+    columns = {"p_kw", "q_kvar"};
+  }
+  if (g.kind != "load_forecast") {
+    const toml::node* sn = t.get("seed");
+    std::int64_t def = static_cast<std::int64_t>(instance_seed(sc.seed, "traces." + name) >> 1);
+    g.seed = static_cast<std::uint64_t>(r.integer(t, "seed", where, &def, 0, INT64_MAX));
+    (void)sn;
+    rt.insert_or_assign("seed", static_cast<std::int64_t>(g.seed));
+  }
+  if (const toml::node* c = t.get("columns")) {
+    for (const toml::node& e : *c->as_array()) {
+      const std::string v = e.value_or(std::string());
+      if (std::find(columns.begin(), columns.end(), v) == columns.end())
+        r.fail(e, where + ".columns: a generated " + g.kind + " trace has no column '" + v + "'; expected some of: " +
+                      join(columns));
+    }
+  }
+  return g;
+}
+
 int offset_minutes(const toml::date_time& dt) { return dt.offset ? dt.offset->minutes : 0; }
 
 }  // namespace
@@ -726,6 +886,14 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
 
   // [traces.NAME]
   std::set<std::string> trace_names;
+  for (const auto& [name, series] : o.provided_traces) {
+    const toml::node* tn = root.get("traces");
+    const toml::node* t = tn && tn->is_table() ? tn->as_table()->get(name) : nullptr;
+    if (t == nullptr || !t->is_table() || t->as_table()->get("provided") == nullptr)
+      throw InputError(file, t ? line_of(*t) : 1,
+                       "a series is provided for trace '" + name + "', which the scenario does not declare; expected "
+                       "[traces." + name + "] provided = true (with the columns it needs)");
+  }
   if (const toml::node* tn = root.get("traces")) {
     if (!tn->is_table()) r.fail(*tn, "traces is " + type_of(*tn) + "; expected tables [traces.NAME]");
     for (const auto& [k, v] : *tn->as_table()) {
@@ -733,16 +901,23 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
       std::string where = "traces." + name;
       if (!v.is_table()) r.fail(v, where + " is " + type_of(v) + "; expected a table");
       const toml::table& t = *v.as_table();
-      r.check_keys(t, "[" + where + "]", {"file", "columns", "fill", "time_column"});
       TraceSpec ts;
       ts.name = name;
       ts.where = {file, line_of(t)};
+      toml::table& rt = *resolved.get("traces")->as_table()->get(name)->as_table();
       const toml::node* f = t.get("file");
-      if (f == nullptr) r.fail(line_of(t), "[" + where + "]: missing required key 'file' (a CSV time series)");
-      ts.file = r.existing_file(*f, where + ".file");
-      std::string err = "error", time = "time";
-      ts.fill = r.string(t, "fill", where, &err, {"error", "hold", "linear", "zero"});
-      ts.time_column = r.string(t, "time_column", where, &time);
+      const toml::node* g = t.get("generate");
+      const toml::node* pv = t.get("provided");
+      if ((f != nullptr) + (g != nullptr) + (pv != nullptr) != 1) {
+        const std::string msg = "[" + where + "]: " +
+                                std::string(f || g || pv ? "more than one of 'file', 'generate' and 'provided'"
+                                                         : "missing key 'file'") +
+                                "; expected exactly one of file = \"PATH\" (a CSV time series), generate = \"KIND\" "
+                                "(weather, weather_forecast, office_load, load_forecast) or provided = true";
+        if (f && (g || pv)) r.fail(g ? *g : *pv, msg);
+        if (g && pv) r.fail(*pv, msg);
+        r.fail(line_of(t), msg);
+      }
       if (const toml::node* c = t.get("columns")) {
         if (!c->is_array()) r.fail(*c, where + ".columns is " + type_of(*c) + "; expected an array of column names");
         for (const toml::node& e : *c->as_array()) {
@@ -750,15 +925,56 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
           ts.columns.push_back(e.as_string()->get());
         }
       }
-      trace_names.insert(name);
-      {
-        toml::table& rt = *resolved.get("traces")->as_table()->get(name)->as_table();
+      if (f != nullptr) {
+        r.check_keys(t, "[" + where + "]", {"file", "columns", "fill", "time_column"});
+        ts.file = r.existing_file(*f, where + ".file");
+        std::string err = "error", time = "time";
+        ts.fill = r.string(t, "fill", where, &err, {"error", "hold", "linear", "zero"});
+        ts.time_column = r.string(t, "time_column", where, &time);
         rt.insert_or_assign("file", ts.file.string());
         rt.insert_or_assign("fill", ts.fill);
         rt.insert_or_assign("time_column", ts.time_column);
+      } else if (pv != nullptr) {
+        r.check_keys(t, "[" + where + "]", {"provided", "columns"});
+        if (!pv->is_boolean() || !pv->as_boolean()->get())
+          r.fail(*pv, where + ".provided must be true (the trace is given by the scenario that runs this one); "
+                      "expected provided = true, or file = \"PATH\" / generate = \"KIND\"");
+        auto it = o.provided_traces.find(name);
+        if (it == o.provided_traces.end() || !it->second) {
+          r.fail(*pv, where + ": the trace is provided by the scenario that runs this one (a robust_plan planner's "
+                      "forecast_traces, or evgrid plan --trace " + name + "=FILE), and none was given; expected it from "
+                      "the caller: this scenario does not run on its own");
+        }
+        for (const std::string& c : ts.columns) {
+          const auto& names = it->second->column_names();
+          if (std::find(names.begin(), names.end(), c) == names.end())
+            r.fail(*pv, where + ": the provided series (" + it->second->source() + ") has no column '" + c +
+                            "'; expected the columns " + join(ts.columns) + " (it has: " + join(names) + ")");
+        }
+        ts.provided = it->second;
+        rt.insert_or_assign("provided_from", it->second->source());
+      } else {
+        ts.generator = trace_generator(r, t, where, name, sc, rt);
       }
+      trace_names.insert(name);
       sc.traces.push_back(std::move(ts));
     }
+  }
+
+  for (const TraceSpec& ts : sc.traces) {
+    if (!ts.generator || ts.generator->kind != "weather_forecast") continue;
+    const toml::node* of = root.get("traces")->as_table()->get(ts.name)->as_table()->get("of");
+    auto it = std::find_if(sc.traces.begin(), sc.traces.end(), [&](const TraceSpec& o) { return o.name == ts.generator->of; });
+    std::vector<std::string> weather;
+    for (const TraceSpec& o : sc.traces)
+      if (o.generator && o.generator->kind == "weather") weather.push_back(o.name);
+    const std::string expected = "; expected the name of a [traces.NAME] generate = \"weather\" table of this scenario (" +
+                                 (weather.empty() ? std::string("it has none") : "defined: " + join(weather)) + ")";
+    if (it == sc.traces.end()) r.fail(*of, "traces." + ts.name + ".of = \"" + ts.generator->of + "\": no such trace" + expected);
+    if (!it->generator || it->generator->kind != "weather")
+      r.fail(*of, "traces." + ts.name + ".of = \"" + ts.generator->of + "\": not a generated weather trace (" +
+                      (it->generator ? "generate = \"" + it->generator->kind + "\"" : std::string("a file or provided trace")) +
+                      ")" + expected);
   }
 
   // [devices.NAME]

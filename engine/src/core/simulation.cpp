@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evgrid/engine/generated_traces.hpp"
 #include "evgrid/engine/grid_backend.hpp"
 #include "evgrid/engine/observer.hpp"
 #include "evgrid/io/synthetic.hpp"
@@ -28,21 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-/// Seed of one plugin instance: the scenario seed mixed with the instance's table name, so that
-/// adding a device does not change the others' random streams.
-std::uint64_t instance_seed(std::uint64_t seed, const std::string& table) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : table) h = (h ^ c) * 1099511628211ULL;
-  return splitmix(seed ^ h);
-}
-
 class Traces final : public TraceStore {
  public:
   const io::TimeSeries& trace(const std::string& name) const override {
@@ -58,6 +44,7 @@ class Traces final : public TraceStore {
 struct Simulation::Impl {
   Scenario sc;
   Traces traces;
+  std::map<std::string, GeneratedTrace> generated;  // the scenario's generated traces, by name
   RunInfo info;
   std::vector<DeviceDescription> descs;
   std::vector<PluginInstance<Device>> devices;
@@ -135,12 +122,20 @@ struct Simulation::Impl {
 };
 
 void Simulation::Impl::setup() {
+  // Traces: read from their files, given by the caller (provided) or drawn now (generate).
+  generated = generate_traces(sc);
   for (const TraceSpec& t : sc.traces) {
-    io::TraceReadOptions o;
-    o.required_columns = t.columns;
-    o.fill = io::fill_policy_from_string(t.fill);
-    o.time_column = t.time_column;
-    traces.series_.emplace(t.name, io::read_timeseries_csv(t.file, o));
+    if (t.generator) {
+      traces.series_.emplace(t.name, generated.at(t.name).series);
+    } else if (t.provided) {
+      traces.series_.emplace(t.name, *t.provided);
+    } else {
+      io::TraceReadOptions o;
+      o.required_columns = t.columns;
+      o.fill = io::fill_policy_from_string(t.fill);
+      o.time_column = t.time_column;
+      traces.series_.emplace(t.name, io::read_timeseries_csv(t.file, o));
+    }
   }
   info = run_info_of(sc);
   info.traces = &traces;
@@ -301,6 +296,18 @@ void Simulation::Impl::begin(bool write_outputs) {
   rs.columns = columns;
   rs.channels = grid->channels();
   for (RunObserver* o : observers) o->on_start(rs);
+  // The generated traces: how each was drawn (events.csv; metrics.json "inputs") and, with
+  // outputs on, the series itself (inputs/NAME.csv), so that a replicate can be inspected and
+  // re-run from files.
+  if (outputs && !generated.empty()) fs::create_directories(sc.output.dir / "inputs");
+  for (const auto& [name, g] : generated) {
+    event(sc.start_s, "traces." + name, "generated", g.summary);
+    if (outputs) {
+      write_trace_csv(sc.output.dir / "inputs" / (name + ".csv"), g.series, sc.utc_offset_min,
+                      "traces." + name + " of " + sc.file.string() + ", generated in the run: " + g.summary +
+                          "\n(docs/scenarios.md, \"Generated traces\"; the resolved scenario.toml has every parameter)");
+    }
+  }
 }
 
 void Simulation::Impl::event(double t, const std::string& source, const std::string& kind,
@@ -637,6 +644,21 @@ nlohmann::ordered_json Simulation::Impl::metrics_json(const std::string& status,
   j["seed"] = sc.seed;
   j["control_steps"] = k;
   j["physics_steps"] = phys_steps;
+  if (!generated.empty()) {
+    nlohmann::ordered_json in = nlohmann::ordered_json::object();
+    for (const TraceSpec& t : sc.traces) {
+      if (!t.generator) continue;
+      const GeneratedTrace& g = generated.at(t.name);
+      nlohmann::ordered_json e;
+      e["generate"] = t.generator->kind;
+      if (t.generator->kind != "load_forecast") e["seed"] = t.generator->seed;
+      if (!g.day_types.empty()) e["day_types"] = g.day_types;
+      if (!t.generator->of.empty()) e["of"] = t.generator->of;
+      if (outputs) e["file"] = "inputs/" + t.name + ".csv";
+      in["traces." + t.name] = std::move(e);
+    }
+    j["inputs"] = std::move(in);
+  }
   j["controller"] = metrics.section();
   // A counterfactual's section and the factors by which the controller's tracking beats it.
   auto against = [&](const char* name, const char* factors, const nlohmann::ordered_json& other) {

@@ -9,12 +9,16 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "evgrid/engine/plugin_host.hpp"
+#include "evgrid/io/synthetic.hpp"
+#include "evgrid/io/timeseries.hpp"
+#include "evgrid/models/weather.hpp"
 #include "evgrid/network_model.hpp"
 #include "evgrid/params.hpp"
 
@@ -29,14 +33,52 @@ struct PluginRef {
   SourceLocation where;
 };
 
+/// `[traces.NAME] generate = "KIND"`: a trace drawn inside the run, at Simulation construction,
+/// for the run's days (docs/scenarios.md, "Generated traces"). Every field is resolved by the
+/// loader (the resolved scenario.toml lists them all, with the seed used).
+struct TraceGenerator {
+  /// weather | weather_forecast | office_load | load_forecast
+  std::string kind;
+  /// The trace's seed: the table's `seed`, else instance_seed(scenario seed, "traces.NAME") >> 1
+  /// (63 bits, so that the resolved scenario can write it as a TOML integer).
+  std::uint64_t seed = 0;
+  /// weather: the site, sample step and temperatures (start_s, days and seed are set when the
+  /// trace is generated).
+  models::WeatherConfig weather;
+  /// weather: one day type per day (`day_types`), or empty and the types drawn per day from
+  /// `day_type_weights` (sunny, cloudy, rainy; each >= 0, positive sum).
+  std::vector<models::DayType> day_types;
+  std::vector<double> day_type_weights;
+  /// weather_forecast: the weather trace whose day types the forecast knows, and the forecast
+  /// process (its seed is derived from `seed` when generated).
+  std::string of;
+  models::DayAheadWeatherConfig forecast;
+  /// office_load: the generator's options (utc_offset_min and seed set when generated).
+  io::OfficeLoadOptions office;
+  /// load_forecast: the fitted load model (absolute path) and the sample step, s.
+  std::filesystem::path model;
+  double step_s = 60.0;
+};
+
 struct TraceSpec {
   std::string name;
-  std::filesystem::path file;            ///< absolute
+  std::filesystem::path file;            ///< absolute; empty for a generated or provided trace
   std::vector<std::string> columns;      ///< required columns (empty: all)
   std::string fill = "error";            ///< error | hold | linear | zero
   std::string time_column = "time";
+  /// Set for `generate = "KIND"` (then `file` is empty).
+  std::optional<TraceGenerator> generator;
+  /// `provided = true`: the series is given by the caller (ScenarioOverrides::provided_traces:
+  /// the robust_plan planner's forecast scenario gets the run's forecast traces so); a scenario
+  /// with a provided trace cannot run on its own.
+  std::shared_ptr<const io::TimeSeries> provided;
   SourceLocation where;
 };
+
+/// The seed of the plugin instance or trace of table `table` ("devices.evcs1", "planner",
+/// "traces.weather"): the scenario seed mixed with the table's name (FNV-1a, then splitmix64),
+/// so that adding a device does not change the others' random streams.
+std::uint64_t instance_seed(std::uint64_t scenario_seed, const std::string& table);
 
 struct DeviceSpec {
   std::string name;
@@ -171,6 +213,12 @@ struct ScenarioOverrides {
   std::optional<std::uint64_t> seed;     ///< --seed N: the scenario's seed (last)
   /// --plugin-path DIR: searched before the scenario's plugin_path. Must exist.
   std::vector<std::filesystem::path> plugin_path;
+  /// The series of the scenario's `[traces.NAME] provided = true` traces, by NAME (the caller's
+  /// own traces, e.g. the run's day-ahead forecasts for the robust_plan planner's forecast
+  /// scenario, or `evgrid plan --trace NAME=FILE`). A provided trace without a series here, or a
+  /// series for a trace the scenario does not declare `provided`, is an InputError; the
+  /// series must have the trace's `columns`.
+  std::map<std::string, std::shared_ptr<const io::TimeSeries>> provided_traces;
 };
 
 /// Validates the parameters of one plugin given as the body of a TOML table (e.g.
