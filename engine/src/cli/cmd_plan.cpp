@@ -11,92 +11,16 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 
 #include "commands.hpp"
 #include "evgrid/engine/plugin_host.hpp"
 #include "evgrid/engine/simulation.hpp"
 #include "evgrid/io/time.hpp"
+#include "evgrid/plan/ensemble.hpp"
 #include "evgrid/plan/offset.hpp"
 
 namespace evgrid::cli {
-
-namespace {
-
-/// Means per dispatch period of the GCP power and of every device's p and q.
-class PeriodMeans final : public RunObserver {
- public:
-  explicit PeriodMeans(const Scenario& sc) : sc_(sc) {}
-  void on_start(const RunStart& s) override {
-    member_.emplace_back();       // a new ensemble member
-    if (!names_.empty()) return;  // later ensemble members: same layout
-    // Columns: gcp.p_kw first, then <device>.p_kw and <device>.q_kvar.
-    names_ = {"p_kw"};
-    index_ = {0};
-    for (std::size_t c = 0; c < s.columns.size(); ++c) {
-      for (const DeviceDescription& d : s.devices) {
-        if (s.columns[c] == d.name + ".p_kw" || s.columns[c] == d.name + ".q_kvar") {
-          names_.push_back(s.columns[c]);
-          index_.push_back(c);
-        }
-      }
-    }
-  }
-  void on_physics_step(const PhysicsStepRecord& r) override {
-    const auto y = static_cast<std::size_t>(std::floor((r.t_s - sc_.start_s) / sc_.dispatch_period_s + 1e-9));
-    if (sum_.size() <= y) {
-      sum_.resize(y + 1, std::vector<double>(index_.size(), 0.0));
-      n_.resize(y + 1, 0);
-    }
-    for (std::size_t i = 0; i < index_.size(); ++i) sum_[y][i] += r.values[index_[i]];
-    n_[y] += 1;
-    auto& m = member_.back();
-    if (m.size() <= y) m.resize(y + 1, {0.0, 0});
-    m[y].first += r.values[index_[0]];
-    m[y].second += 1;
-  }
-  /// The GCP power of each member, period means: [member][period].
-  std::vector<std::vector<double>> member_gcp() const {
-    std::vector<std::vector<double>> out;
-    for (const auto& m : member_) {
-      out.emplace_back();
-      for (const auto& [sum, n] : m) out.back().push_back(sum / n);
-    }
-    return out;
-  }
-  const std::vector<std::string>& names() const { return names_; }
-  double mean(std::size_t y, std::size_t col) const { return sum_[y][col] / n_[y]; }
-  std::size_t periods() const { return sum_.size(); }
-
- private:
-  const Scenario& sc_;
-  std::vector<std::string> names_;
-  std::vector<std::size_t> index_;
-  std::vector<std::vector<double>> sum_;
-  std::vector<int> n_;
-  std::vector<std::vector<std::pair<double, int>>> member_;
-};
-
-/// The scenario's storage devices (role Storage, whatever their plugin) as batteries for the
-/// offset: each is created from its parameters and asked for its status at the run's start.
-std::vector<plan::Battery> scenario_batteries(const Scenario& sc) {
-  std::vector<plan::Battery> out;
-  const RunInfo run = run_info_of(sc);
-  for (const DeviceSpec& d : sc.devices) {
-    if (d.ref.library->role() != DeviceRole::Storage) continue;
-    auto dev = PluginHost::create<Device>(d.ref.library, d.ref.params);
-    dev->init(run, DeviceDescription{d.name, DeviceRole::Storage, d.ref.library->name(), d.bus, d.phases});
-    for (const PointStatus& st : dev->status(sc.start_s)) {
-      try {
-        out.push_back(plan::battery_from_status(d.name, st));
-      } catch (const std::invalid_argument& e) {
-        fail(sc.file.string() + ": [devices." + d.name + "]: " + e.what(), 2);
-      }
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 void register_plan_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("plan", "Day-ahead dispatch plan from a forecast scenario (for csv_plan)");
@@ -114,6 +38,8 @@ void register_plan_command(CLI::App& app) {
   auto lossless = std::make_shared<bool>(false);
   auto envelope = std::make_shared<bool>(false);
   auto members_csv = std::make_shared<std::string>();
+  auto seed = std::make_shared<std::int64_t>(-1);
+  auto provided = std::make_shared<std::vector<std::string>>();
   cmd->add_option("forecast_scenario", *file, "Scenario on day-ahead forecast traces")->required();
   cmd->add_option("-o,--output", *out, "Plan CSV to write")->required();
   cmd->add_option("--offset", *mode,
@@ -142,10 +68,25 @@ void register_plan_command(CLI::App& app) {
                 "instead of every member (one scenario each: a large LP for many members or days)");
   cmd->add_option("--members-csv", *members_csv,
                   "Also write every member's GCP power (period means, kW) to this CSV: time,member_0,...");
+  cmd->add_option("--seed", *seed, "The forecast scenario's seed (member m runs with seed + m); default: the file's")
+      ->check(CLI::Range(static_cast<std::int64_t>(0), INT64_MAX));
+  cmd->add_option("--trace", *provided,
+                  "NAME=FILE: the series of the forecast scenario's [traces.NAME] provided = true (e.g. a run's "
+                  "inputs/NAME.csv, to recompute the ensemble robust_plan made in that run)");
   cmd->callback([=] {
-    Scenario sc;  // NOLINT: seed changed per member below
+    Scenario sc;
     try {
-      sc = load_scenario(*file);
+      ScenarioOverrides ov;
+      if (*seed >= 0) ov.seed = static_cast<std::uint64_t>(*seed);
+      for (const std::string& kv : *provided) {
+        const std::size_t eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
+          fail("--trace " + kv + ": expected NAME=FILE (a trace CSV for [traces.NAME] provided = true)", 2);
+        io::TraceReadOptions o;
+        ov.provided_traces[kv.substr(0, eq)] =
+            std::make_shared<const io::TimeSeries>(io::read_timeseries_csv(kv.substr(eq + 1), o));
+      }
+      sc = load_scenario(*file, ov);
     } catch (const Error& e) {
       fail(e.what(), 2);
     }
@@ -172,7 +113,11 @@ void register_plan_command(CLI::App& app) {
       if (!(*w_balance >= 0.0 && *w_balance < 1.0)) fail("--balance-weight: expected a number in [0, 1)", 2);
       if (!(*w_peak >= 0.0) || !std::isfinite(*w_peak)) fail("--peak-weight: expected a number >= 0", 2);
       if (*soc_target >= 0.0 && *soc_target > 1.0) fail("--soc-target: expected a SoC fraction in [0, 1]", 2);
-      batteries = scenario_batteries(sc);
+      try {
+        batteries = plan::scenario_batteries(sc);
+      } catch (const Error& e) {
+        fail(e.what(), 2);
+      }
       if (batteries.empty())
         fail(sc.file.string() + ": --offset robust needs the batteries: expected at least one device of role "
              "storage (e.g. plugin = \"bess\"; its declared capacity, SoC window, initial SoC, efficiencies and "
@@ -182,37 +127,19 @@ void register_plan_command(CLI::App& app) {
     }
     // One forecast run per ensemble member (seeded devices such as resampled EV sessions differ
     // between members); the plan is the mean over the members.
-    PeriodMeans pm(sc);
-    const std::uint64_t seed0 = sc.seed;
-    for (int k = 0; k < *members; ++k) {
-      sc.seed = seed0 + static_cast<std::uint64_t>(k);
-      try {
-        Simulation sim(sc);
-        sim.add_observer(&pm);
-        RunOptions ro;
-        ro.write_outputs = false;
-        ro.no_control_counterfactual = false;
-        sim.run(ro);
-      } catch (const Error& e) {
-        fail(e.what(), 1);
-      }
+    plan::Ensemble pm;
+    try {
+      pm = plan::run_ensemble(sc, *members);
+    } catch (const Error& e) {
+      fail(e.what(), 1);
     }
     if (!members_csv->empty()) {
-      const auto mg = pm.member_gcp();
-      std::ofstream mf(*members_csv);
-      mf << "time";
-      for (std::size_t k = 0; k < mg.size(); ++k) mf << ",member_" << k;
-      mf << "\n";
-      char b[32];
-      for (std::size_t y = 0; y < pm.periods(); ++y) {
-        mf << io::format_iso8601(sc.start_s + static_cast<double>(y) * sc.dispatch_period_s, sc.utc_offset_min);
-        for (const auto& m : mg) {
-          std::snprintf(b, sizeof b, ",%.4f", y < m.size() ? m[y] : NAN);
-          mf << b;
-        }
-        mf << "\n";
+      try {
+        plan::write_members_csv(*members_csv, pm, "forecast ensemble: evgrid plan " + *file + " --members " +
+                                                      std::to_string(*members) + " (seeds " + std::to_string(sc.seed) + " ...)");
+      } catch (const Error& e) {
+        fail(std::string("--members-csv: ") + e.what());
       }
-      if (!mf) fail("--members-csv: cannot write " + *members_csv);
     }
     std::vector<double> add(pm.periods(), *offset);
     plan::OffsetResult res;
@@ -229,8 +156,8 @@ void register_plan_command(CLI::App& app) {
       o.efficiencies = !*lossless;
       o.envelope = *envelope;
       try {
-        res = *quantile_s == "auto" ? plan::robust_offset_widest(pm.member_gcp(), batteries, o)
-                                    : plan::robust_offset(pm.member_gcp(), batteries, o);
+        res = *quantile_s == "auto" ? plan::robust_offset_widest(pm.members, batteries, o)
+                                    : plan::robust_offset(pm.members, batteries, o);
       } catch (const std::invalid_argument& e) {
         fail(std::string("--offset robust: ") + e.what(), 2);
       }
@@ -259,14 +186,14 @@ void register_plan_command(CLI::App& app) {
       f << "\n# plan.offset_kw: the BESS offset; plan.soc_point/soc_low/soc_high: the batteries' aggregate SoC at the"
            " period's end for the point forecast and the lowest/highest over the forecast scenarios";
     f << "\ntime";
-    for (const std::string& n : pm.names()) f << "," << n;
+    for (const std::string& n : pm.names) f << "," << n;
     if (robust) f << ",plan.offset_kw,plan.soc_point,plan.soc_low,plan.soc_high";
     f << "\n";
     char buf[48];
     for (std::size_t y = 0; y < pm.periods(); ++y) {
       f << io::format_iso8601(sc.start_s + static_cast<double>(y) * sc.dispatch_period_s, sc.utc_offset_min);
-      for (std::size_t c = 0; c < pm.names().size(); ++c) {
-        std::snprintf(buf, sizeof buf, ",%.4f", pm.mean(y, c) + (c == 0 ? add[y] : 0.0));
+      for (std::size_t c = 0; c < pm.names.size(); ++c) {
+        std::snprintf(buf, sizeof buf, ",%.4f", pm.means[y][c] + (c == 0 ? add[y] : 0.0));
         f << buf;
       }
       if (robust) {
