@@ -29,6 +29,19 @@ add_dependencies(evgrid_integration_tests evgrid_cli
   evgrid_device_test_battery evgrid_controller_test_setpoint evgrid_test_acme_storage evgrid_controller_tracker
   evgrid_test_bad_api_version evgrid_test_bad_struct_size evgrid_test_no_entry)
 
+# Stochastic scenarios: generated traces, the in-run forecast ensemble and its cache.
+evgrid_add_test(evgrid_stochastic_tests
+  SOURCES stochastic_test.cpp
+  LIBS evgrid evgrid_plan
+  LABELS integration)
+add_dependencies(evgrid_stochastic_tests evgrid_cli)
+
+# `evgrid run` / `evgrid plan` on a stochastic scenario: the in-run ensemble is evgrid plan's.
+add_test(NAME evgrid_stochastic_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stochastic_cli_test.sh $<TARGET_FILE:evgrid_cli> ${CMAKE_CURRENT_BINARY_DIR}/stochastic-cli-work
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evgrid_stochastic_cli PROPERTIES LABELS integration)
+
 # The command line end to end: plugins listed, default scenario run, bad scenarios refused.
 add_test(NAME evgrid_cli_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:evgrid_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli-work

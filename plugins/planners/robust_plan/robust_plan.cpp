@@ -1,10 +1,17 @@
 // Planner plugin `robust_plan`: a day-ahead plan computed at the start of every simulated day
 // from a forecast ensemble and the batteries' SoC measured then (docs/planning.md, "Planning
 // every day"): the mean of the members' GCP power plus the robust BESS offset of evgrid plan.
+// The ensemble is read from a file (`members`) or built in the run from a forecast scenario on
+// the run's day-ahead forecast traces (`forecast_scenario`, evgrid/plan/ensemble.hpp), through an
+// optional on-disk cache.
+#include <evgrid/engine/scenario.hpp>
 #include <evgrid/io/time.hpp>
 #include <evgrid/io/timeseries.hpp>
+#include <evgrid/plan/ensemble.hpp>
 #include <evgrid/plan/offset.hpp>
 #include <evgrid/sdk.hpp>
+
+#include <chrono>
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +24,33 @@ namespace {
 
 namespace p = evgrid::param;
 
+/// forecast_traces = [{trace = "weather", from = "weather_forecast"}, ...] (default: none).
+evgrid::ParamSpec forecast_traces_spec() {
+  evgrid::ParamSpec s = p::tables("forecast_traces",
+                                  {p::required_string("trace", "", "A [traces.X] provided = true of the forecast scenario."),
+                                   p::trace("from", "The run's trace that it gets (a day-ahead forecast, never a realisation).")},
+                                  "With forecast_scenario: which run trace each provided trace of the forecast scenario gets.");
+  s.default_value = "[]";
+  return s;
+}
+
 class RobustPlan final : public evgrid::Planner {
  public:
   static std::vector<evgrid::ParamSpec> parameters() {
     return {
-        p::path("members", "Forecast ensemble: CSV time,member_0,member_1,... of GCP power per dispatch period (kW, load "
-                           "convention, batteries idle), as written by `evgrid plan ... --members-csv`."),
+        p::optional_path("members", "Forecast ensemble: CSV time,member_0,member_1,... of GCP power per dispatch period (kW, "
+                                    "load convention, batteries idle), as written by `evgrid plan ... --members-csv`. "
+                                    "Exactly one of members and forecast_scenario."),
+        p::optional_path("forecast_scenario",
+                         "Build the ensemble in the run: a forecast scenario (the run's grid and devices on day-ahead "
+                         "forecast traces, no control) run forecast_members times for the run's start and days, member m "
+                         "with seed (this planner's seed >> 2) + m; its [traces.X] provided = true get the run's traces "
+                         "named by forecast_traces."),
+        p::integer("forecast_members", "1", 0, 0, 1000, "With forecast_scenario: the number of members (>= 2)."),
+        forecast_traces_spec(),
+        p::string("ensemble_cache_dir", "", "",
+                  "With forecast_scenario: a folder where ensembles are kept, keyed by a hash of everything they depend "
+                  "on (relative: to the working directory); \"\" = no cache, the ensemble is computed in every run."),
         p::string("quantile", "auto", "",
                   "Scenarios the batteries must hold: auto (the widest of every member, q = 0.05, 0.10, ... that "
                   "fits), 0 (every member) or q in (0, 0.5) (the q and 1-q quantiles of the cumulative energy)."),
@@ -39,14 +67,27 @@ class RobustPlan final : public evgrid::Planner {
     };
   }
 
-  explicit RobustPlan(const evgrid::ParamSet& ps) : file_(ps.path("members")) {
-    evgrid::io::TraceReadOptions o;
-    series_ = std::make_unique<evgrid::io::TimeSeries>(evgrid::io::read_timeseries_csv(file_, o));
-    for (std::size_t c = 0; c < series_->num_columns(); ++c)
-      if (series_->column_names()[c].rfind("member_", 0) == 0) members_.push_back(c);
-    if (members_.size() < 2)
-      throw evgrid::InputError(file_, 1, "found " + std::to_string(members_.size()) +
-                                             " member_<i> columns; expected at least 2 ensemble members");
+  explicit RobustPlan(const evgrid::ParamSet& ps) : ps_(ps), file_(ps.path("members")) {
+    forecast_file_ = ps.path("forecast_scenario");
+    if (file_.empty() == forecast_file_.empty())
+      ps.fail(file_.empty() ? "members" : "forecast_scenario",
+              std::string(file_.empty() ? "neither members nor forecast_scenario is given" : "both members and forecast_scenario are given") +
+                  "; expected exactly one: members = \"ENSEMBLE.csv\" (evgrid plan --members-csv) or forecast_scenario = "
+                  "\"FORECAST.toml\" with forecast_members = N (the ensemble built in the run)");
+    if (!forecast_file_.empty()) {
+      members_n_ = static_cast<int>(ps.integer("forecast_members"));
+      if (members_n_ < 2)
+        ps.fail("forecast_members", "forecast_members = " + std::to_string(members_n_) +
+                                        "; expected at least 2 ensemble members with forecast_scenario");
+      for (const evgrid::ParamSet& t : ps.tables("forecast_traces")) mapping_.emplace_back(t.string("trace"), t.string("from"));
+      cache_dir_ = ps.string("ensemble_cache_dir");
+    } else {
+      for (const char* k : {"forecast_members", "forecast_traces", "ensemble_cache_dir"})
+        if (ps.given(k)) ps.fail(k, std::string(k) + " is only used with forecast_scenario; expected it without members");
+      evgrid::io::TraceReadOptions o;
+      series_ = std::make_unique<evgrid::io::TimeSeries>(evgrid::io::read_timeseries_csv(file_, o));
+      take_members();
+    }
     const std::string q = ps.string("quantile");
     if (q == "auto") {
       widest_ = true;
@@ -70,9 +111,65 @@ class RobustPlan final : public evgrid::Planner {
     options_.w_peak = ps.number("peak_weight");
   }
 
-  void init(const evgrid::RunInfo& run) override { utc_offset_min_ = run.utc_offset_min; }
+  void init(const evgrid::RunInfo& run) override {
+    utc_offset_min_ = run.utc_offset_min;
+    if (forecast_file_.empty()) return;
+    // The forecast scenario for the run's days, on the run's forecast traces; validated now, run
+    // at the first plan (the no-control counterfactual, which replays the plans, never runs it).
+    evgrid::ScenarioOverrides ov;
+    ov.set = {"start=" + evgrid::io::format_iso8601(run.start_s, run.utc_offset_min), "days=" + std::to_string(run.days)};
+    ov.seed = run.seed >> 2;
+    for (const auto& [trace, from] : mapping_) {
+      if (ov.provided_traces.count(trace)) ps_.fail("forecast_traces", "trace '" + trace + "' is mapped twice; expected each once");
+      ov.provided_traces[trace] = std::make_shared<const evgrid::io::TimeSeries>(run.traces->trace(from));
+    }
+    forecast_ = std::make_unique<evgrid::Scenario>(evgrid::load_scenario(forecast_file_, ov));
+    if (std::fabs(forecast_->dispatch_period_s - run.dispatch_period_s) > 1e-9)
+      ps_.fail("forecast_scenario", forecast_file_.string() + ": dispatch_period_s = " + std::to_string(forecast_->dispatch_period_s) +
+                                        "; expected the run's " + std::to_string(run.dispatch_period_s) + " s");
+  }
+
+  /// The in-run ensemble, at the first plan: computed (or read from the cache).
+  void build_ensemble(const evgrid::PlannerInput& in) {
+    const auto t0 = std::chrono::steady_clock::now();
+    evgrid::plan::Ensemble e;
+    std::string how;
+    if (cache_dir_.empty()) {
+      e = evgrid::plan::run_ensemble(*forecast_, members_n_);
+      how = "computed (no cache)";
+    } else {
+      evgrid::plan::CachedEnsemble c = evgrid::plan::run_ensemble_cached(*forecast_, members_n_, cache_dir_);
+      e = std::move(c.ensemble);
+      how = std::string(c.hit ? "read from the cache " : "computed, cached in ") + c.file.string();
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<double> times;
+    std::vector<std::string> names;
+    for (std::size_t y = 0; y < e.periods(); ++y) times.push_back(e.start_s + static_cast<double>(y) * e.period_s);
+    for (std::size_t m = 0; m < e.members.size(); ++m) names.push_back("member_" + std::to_string(m));
+    series_ = std::make_unique<evgrid::io::TimeSeries>(std::move(times), std::move(names), std::move(e.members),
+                                                        evgrid::io::Extrapolation::error, forecast_file_.string());
+    take_members();
+    if (in.events != nullptr) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%d members, seeds %llu ... %llu, %.2f s: ", members_n_,
+                    static_cast<unsigned long long>(forecast_->seed),
+                    static_cast<unsigned long long>(forecast_->seed + static_cast<std::uint64_t>(members_n_ - 1)), wall);
+      in.events->push_back({"ensemble", "forecast ensemble of " + forecast_file_.string() + ": " + line + how});
+    }
+  }
+
+  void take_members() {
+    members_.clear();
+    for (std::size_t c = 0; c < series_->num_columns(); ++c)
+      if (series_->column_names()[c].rfind("member_", 0) == 0) members_.push_back(c);
+    if (members_.size() < 2)
+      throw evgrid::InputError(file_, 1, "found " + std::to_string(members_.size()) +
+                                             " member_<i> columns; expected at least 2 ensemble members");
+  }
 
   void plan(const evgrid::PlannerInput& in, std::span<double> out) override {
+    if (!series_) build_ensemble(in);
     const std::string day = "day " + std::to_string(in.day_index) + " (" +
                             evgrid::io::format_iso8601(in.day_start_s, utc_offset_min_).substr(0, 10) + ")";
     // The day's rows of the ensemble.
@@ -82,7 +179,7 @@ class RobustPlan final : public evgrid::Planner {
       const double ty = in.day_start_s + y * in.period_s;
       auto it = std::lower_bound(t.begin(), t.end(), ty - 1e-6);
       if (it == t.end() || std::fabs(*it - ty) > 1e-6)
-        throw evgrid::InputError(file_, 0,
+        throw evgrid::InputError(file_.empty() ? forecast_file_ : file_, 0,
                                  "no ensemble row for the dispatch period starting " +
                                      evgrid::io::format_iso8601(ty, utc_offset_min_) + " (" + day + ", period " + std::to_string(y) +
                                      "); expected one row per period, stamped with its start");
@@ -137,7 +234,13 @@ class RobustPlan final : public evgrid::Planner {
   }
 
  private:
+  evgrid::ParamSet ps_;
   std::filesystem::path file_;
+  std::filesystem::path forecast_file_;
+  int members_n_ = 0;
+  std::vector<std::pair<std::string, std::string>> mapping_;
+  std::string cache_dir_;
+  std::unique_ptr<evgrid::Scenario> forecast_;
   std::unique_ptr<evgrid::io::TimeSeries> series_;
   std::vector<std::size_t> members_;
   evgrid::plan::OffsetOptions options_;
