@@ -42,6 +42,8 @@ check "a second run does no new run" "grep -q '15 runs, 15 already finished, 0 t
 sess() { cut -d, -f1-4 "$1" | sort | md5sum; }
 check "replicates get different EV sessions" "[ \"\$(sess '$WORK/a/runs/uncontrolled/000/sessions.csv')\" != \"\$(sess '$WORK/a/runs/uncontrolled/001/sessions.csv')\" ]"
 check "the arms of a replicate get the same EV sessions" "[ \"\$(sess '$WORK/a/runs/uncontrolled/002/sessions.csv')\" = \"\$(sess '$WORK/a/runs/rt_mpc/002/sessions.csv')\" ]"
+check "replicates get different office loads (generated in the run)" "! cmp -s '$WORK/a/runs/rt_mpc/000/inputs/office.csv' '$WORK/a/runs/rt_mpc/001/inputs/office.csv'"
+check "the arms of a replicate get the same office load" "cmp -s '$WORK/a/runs/uncontrolled/004/inputs/office.csv' '$WORK/a/runs/rt_mpc/004/inputs/office.csv'"
 check "the arms of a replicate get the same seed" "[ \"\$(grep '^seed' '$WORK/a/runs/rule_based/003/scenario.toml')\" = \"\$(grep '^seed' '$WORK/a/runs/rt_mpc/003/scenario.toml')\" ]"
 
 # Changing the study redoes only what changed (the resolved scenario's hash).
@@ -73,6 +75,23 @@ check "the interruption is reported" "grep -q 'run the same command again to res
 "$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/c" --jobs 2 > /dev/null 2> "$WORK/c2.err"
 check "the resumed study skips the finished runs" "grep -Eq '15 runs, ([4-9]|1[0-4]) already finished' '$WORK/c2.err'"
 check "an interrupted and resumed study gives the same deterministic summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/c/summary.json' | md5sum)\" ]"
+
+# [vary] start: weekdays of the range, the same for every arm of a replicate.
+"$EVGRID" study run $HERE/vary-study.toml -o "$WORK/v" --jobs 2 > /dev/null 2>&1
+check "a study with [vary] start finishes" "[ \$? -eq 0 ] && [ -s '$WORK/v/summary.json' ]"
+check "the starts are weekdays of the range, shared by the arms, not all the same" "python3 -c \"
+import datetime, glob, re
+starts = {}
+for f in glob.glob('$WORK/v/runs/*/*/scenario.toml'):
+    arm, rep = f.split('/')[-3:-1]
+    m = re.search(r'^start = (\\S+)', open(f).read(), re.M)
+    starts.setdefault(rep, set()).add(m.group(1))
+assert len(starts) == 6 and all(len(v) == 1 for v in starts.values()), starts
+days = [datetime.datetime.fromisoformat(next(iter(v))) for v in starts.values()]
+assert all(d.weekday() < 5 and datetime.date(2023, 5, 8) <= d.date() <= datetime.date(2023, 5, 21) for d in days), days
+assert all(d.hour == 0 and d.utcoffset() == datetime.timedelta(hours=2) for d in days), days
+assert len({d.date() for d in days}) > 1, days
+\""
 
 # `study report` rebuilds the same summary.
 cp "$WORK/a/summary.json" "$WORK/a-summary.json"
