@@ -19,7 +19,8 @@
 // A run of arm a and replicate r is the base scenario with, in order: the study's `set`, the
 // arm's `set` (`controller.plugin` there acts as `evgrid run --controller`: the same plugin keeps
 // the base's [controller] parameters, another starts from its defaults; every other key as
-// `--set KEY=VALUE`), the replicate's start day (if [vary] start) and `--seed
+// `--set KEY=VALUE`; within one set in key order, since a TOML table has no order), the
+// replicate's start day (if [vary] start) and `--seed
 // replicate_seed(seed, r)`. Every arm of replicate r thus has the same seed and start day: the
 // same random inputs (paired comparisons). A relative path in a `set` value is relative to the
 // study file.
@@ -36,7 +37,7 @@ struct Arm {
   std::string name;                  ///< [A-Za-z0-9_.-]+, unique: the folder runs/<name>/
   std::string description;
   std::string controller;            ///< from set "controller.plugin" ("" = the base's)
-  std::vector<std::string> set;      ///< KEY=VALUE (VALUE as TOML text), in file order
+  std::vector<std::string> set;      ///< KEY=VALUE (VALUE as TOML text), in key order
   int line = 0;
 };
 
