@@ -1,5 +1,7 @@
 // `evgrid study run|run-task|report|slurm`: controller comparisons and Monte Carlo runs over many
 // replicates, on this machine or a Slurm cluster (docs/studies.md).
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -32,6 +34,17 @@ study::Study load_or_fail(const std::string& file, fs::path& out) {
   try {
     out = fs::absolute(out).lexically_normal();
     study::Study s = study::load_study(file);
+    if (chdir(s.file.parent_path().c_str()) != 0) fail("cannot enter " + s.file.parent_path().string(), 1);
+    return s;
+  } catch (const Error& e) {
+    fail(e.what(), 2);
+  }
+}
+
+/// The study a prepared folder holds (its study-info.json), and into the study file's folder.
+study::Study study_of_folder_or_fail(const fs::path& out) {
+  try {
+    study::Study s = study::study_of_output(out);
     if (chdir(s.file.parent_path().c_str()) != 0) fail("cannot enter " + s.file.parent_path().string(), 1);
     return s;
   } catch (const Error& e) {
@@ -93,6 +106,14 @@ void register_study_command(CLI::App& app) {
       std::fprintf(stderr, "study %s: checking %zu runs (%zu arms x %d replicates)\n", s.name.c_str(), runs.size(),
                    s.arms.size(), s.replicates);
       const auto hashes = hashes_of(s, runs, {}, o);
+      // One `study run` per folder at a time (Slurm tasks share a folder but not runs; they take
+      // no lock). Held until this process ends; not inherited by the runs.
+      std::error_code ec;
+      fs::create_directories(o, ec);
+      const int lock = open((o / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0)
+        fail("another evgrid study run works in " + o.string() + " (" + (o / "study.lock").string() +
+                 " is locked): wait for it or stop it", 2);
       try {
         study::prepare_output(s, o, runs.size());
       } catch (const Error& e) {
@@ -127,14 +148,8 @@ void register_study_command(CLI::App& app) {
       if (*index < 0 || *index >= *tasks)
         fail("--index " + std::to_string(*index) + ": expected 0 .. " + std::to_string(*tasks - 1) + " (--tasks " +
                  std::to_string(*tasks) + ")", 2);
-      fs::path o = fs::absolute(*dir).lexically_normal();
-      study::Study s;
-      try {
-        s = study::study_of_output(o);
-      } catch (const Error& e) {
-        fail(e.what(), 2);
-      }
-      if (chdir(s.file.parent_path().c_str()) != 0) fail("cannot enter " + s.file.parent_path().string(), 1);
+      const fs::path o = fs::absolute(*dir).lexically_normal();
+      const study::Study s = study_of_folder_or_fail(o);
       const auto runs = study::expand(s);
       std::vector<std::size_t> only;
       for (std::size_t i = static_cast<std::size_t>(*index); i < runs.size(); i += static_cast<std::size_t>(*tasks))
@@ -160,14 +175,8 @@ void register_study_command(CLI::App& app) {
     auto dir = std::make_shared<std::string>();
     cmd->add_option("dir", *dir, "Study folder")->required();
     cmd->callback([=] {
-      fs::path o = fs::absolute(*dir).lexically_normal();
-      study::Study s;
-      try {
-        s = study::study_of_output(o);
-      } catch (const Error& e) {
-        fail(e.what(), 2);
-      }
-      if (chdir(s.file.parent_path().c_str()) != 0) fail("cannot enter " + s.file.parent_path().string(), 1);
+      const fs::path o = fs::absolute(*dir).lexically_normal();
+      const study::Study s = study_of_folder_or_fail(o);
       const int code = report(s, o);
       if (code != 0) throw CLI::RuntimeError(code);
     });

@@ -16,11 +16,15 @@
 #include <sstream>
 
 #include "evgrid/errors.hpp"
+#include "files.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace evgrid::study {
+
+using detail::read_text;
+using detail::write_atomic;
 
 namespace {
 
@@ -28,25 +32,6 @@ volatile sig_atomic_t g_signal = 0;
 
 extern "C" void on_signal(int sig) { g_signal = sig; }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return "";
-  std::ostringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
-
-/// Writes `text` to `p` atomically (temporary file, then rename).
-void write_atomic(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw Error("cannot write " + tmp.string());
-    o << text;
-    if (!o.flush()) throw Error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
 
 /// The error of a failed child: metrics.json's "error", else the last "evgrid:" line of its log,
 /// else its last line.

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "evgrid/errors.hpp"
+#include "files.hpp"
 #include "runner.hpp"
 #include "stats.hpp"
 
@@ -18,26 +19,11 @@ using nlohmann::json;
 
 namespace evgrid::study {
 
+using detail::read_text;
+using detail::write_atomic;
+
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return "";
-  std::ostringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw Error("cannot write " + tmp.string());
-    o << text;
-    if (!o.flush()) throw Error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
 
 /// The sections of metrics.json whose numeric leaves are metrics (the run's descriptors,
 /// e.g. seed, days, control_steps, are not).
@@ -482,7 +468,7 @@ std::string write_summary(const Study& s, const fs::path& out) {
     }
   }
   const std::string text = sum.dump(2) + "\n";
-  write_file(out / "summary.json", text);
+  write_atomic(out / "summary.json", text);
 
   // summary.csv: one row per arm and metric.
   std::ostringstream csv;
@@ -514,8 +500,8 @@ std::string write_summary(const Study& s, const fs::path& out) {
       }
     }
   }
-  write_file(out / "summary.csv", csv.str());
-  write_file(out / "report.html", report_html(s, sum, arms, data));
+  write_atomic(out / "summary.csv", csv.str());
+  write_atomic(out / "report.html", report_html(s, sum, arms, data));
   return text;
 }
 

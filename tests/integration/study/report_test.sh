@@ -7,8 +7,7 @@ EVGRID=$1
 WORK=$2
 HERE=tests/integration/study
 rm -rf "$WORK" && mkdir -p "$WORK"
-fails=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fails=$((fails + 1)); else echo "ok: $1"; fi; }
+source "$(dirname "$0")/lib.sh"
 sed 's/^replicates = 5/replicates = 3/' $HERE/tiny-study.toml > "$WORK/study.toml"
 sed -i "s|^base = \"tiny.toml\"|base = \"$PWD/$HERE/tiny.toml\"|" "$WORK/study.toml"
 "$EVGRID" study run "$WORK/study.toml" -o "$WORK/s" --jobs 2 > /dev/null 2>&1
@@ -29,5 +28,4 @@ n=svg.count('class=\\\"pt\\\"'); sys.exit(0 if n == 9 else print(n) or 1)
 for arm in uncontrolled rule_based rt_mpc; do
   check "the CDF has a line for $arm" "grep -q 'class=\"cdf-line\" data-arm=\"$arm\"' '$WORK/dom.html'"
 done
-echo "$fails failure(s)"
-[ $fails -eq 0 ]
+finish

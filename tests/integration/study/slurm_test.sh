@@ -8,11 +8,7 @@ EVGRID=$1
 WORK=$2
 HERE=tests/integration/study
 rm -rf "$WORK" && mkdir -p "$WORK"
-fails=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fails=$((fails + 1)); else echo "ok: $1"; fi; }
-det() {
-  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); [a.pop('timing') for a in j['arms'].values()]; print(json.dumps(j, sort_keys=True))" "$1"
-}
+source "$(dirname "$0")/lib.sh"
 if [ -z "${SLURM_CONF:-}" ] || ! sinfo -h > "$WORK/sinfo.txt" 2>&1; then
   echo "FAIL: no Slurm cluster to submit to (SLURM_CONF=${SLURM_CONF:-unset}): $(cat "$WORK/sinfo.txt" 2>/dev/null)"
   exit 1
@@ -39,5 +35,4 @@ check "a task run again skips its finished runs" "grep -q '5 runs, 5 already fin
 "$EVGRID" study run-task "$WORK/s" --index 3 --tasks 3 > /dev/null 2> "$WORK/badindex.err"
 check "a task index out of range is refused" "[ $? -eq 2 ] && grep -q -- '--index 3: expected 0 .. 2' '$WORK/badindex.err'"
 
-echo "$fails failure(s)"
-[ $fails -eq 0 ]
+finish

@@ -10,11 +10,7 @@ EVGRID=$1
 WORK=$2
 HERE=tests/integration/study
 rm -rf "$WORK" && mkdir -p "$WORK"
-fails=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fails=$((fails + 1)); else echo "ok: $1"; fi; }
-det() {  # the deterministic part of a summary.json (timing removed)
-  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); [a.pop('timing') for a in j['arms'].values()]; print(json.dumps(j, sort_keys=True))" "$1"
-}
+source "$(dirname "$0")/lib.sh"
 
 "$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/a" --jobs 2 > "$WORK/a.out" 2> "$WORK/a.err"
 check "study run exits 0" "[ $? -eq 0 ]"
@@ -109,6 +105,35 @@ import json; j=json.load(open('$WORK/f/summary.json'))
 assert j['arms']['one_day']['finished'] == 2 and j['arms']['two_days']['failed'] == 2 and not j['study']['complete']
 \""
 
+# A run that crashes (killed by SIGKILL from outside) is recorded; the study goes on.
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/k" --jobs 1 > /dev/null 2> "$WORK/k.err" &
+pid=$!
+killed=0
+for _ in $(seq 1 300); do
+  if child=$(pgrep -f -- "-o $WORK/k/runs/rt_mpc/001 "); then kill -KILL $child && killed=1 && break; fi
+  sleep 0.05
+done
+wait $pid
+rc=$?
+check "a child was killed" "[ $killed -eq 1 ]"
+check "a study with a crashed run exits 1" "[ $rc -eq 1 ]"
+check "the crashed run is recorded with its signal" "grep -q 'killed by signal 9' '$WORK/k/runs/rt_mpc/001/study-run.json'"
+check "every other run finished" "python3 -c \"
+import json; j=json.load(open('$WORK/k/summary.json'))
+assert j['study']['runs']['finished'] == 14 and j['study']['runs']['failed'] == 1, j['study']['runs']
+\""
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/k" --jobs 1 > /dev/null 2> "$WORK/k2.err"
+check "running the study again redoes only the crashed run" "grep -q '15 runs, 14 already finished, 1 to run' '$WORK/k2.err'"
+
+# Two studies at once in one folder: the second is refused.
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/l" --jobs 1 > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [ -e "$WORK/l/runs" ] && break; sleep 0.05; done
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/l" --jobs 1 > /dev/null 2> "$WORK/l2.err"
+rc=$?
+wait $pid
+check "a second study run in the same folder is refused" "[ $rc -eq 2 ] && grep -q 'another evgrid study run' '$WORK/l2.err'"
+
 # Bad study files: FILE:LINE and what was expected; nothing is run.
 for f in $HERE/bad/*.toml; do
   want=$(sed -n 's/^# expect: //p' "$f")
@@ -125,5 +150,4 @@ sed 's/^name = "tiny"/name = "other"/' $HERE/tiny-study.toml > $HERE/.other-stud
 check "a folder of another study is refused" "grep -q \"holds study 'tiny', not 'other'\" '$WORK/other.err'"
 rm -f $HERE/.other-study.toml
 
-echo "$fails failure(s)"
-[ $fails -eq 0 ]
+finish
