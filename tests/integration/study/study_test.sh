@@ -89,6 +89,28 @@ assert all(d.hour == 0 and d.utcoffset() == datetime.timedelta(hours=2) for d in
 assert len({d.date() for d in days}) > 1, days
 \""
 
+# SIGTERM (as a batch system sends) stops a study the same way.
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/t" --jobs 2 > /dev/null 2> "$WORK/t1.err" &
+pid=$!
+for _ in $(seq 1 200); do
+  [ "$(ls "$WORK"/t/runs/*/*/metrics.json 2>/dev/null | wc -l)" -ge 2 ] && break
+  sleep 0.1
+done
+kill -TERM $pid
+wait $pid
+rc=$?
+check "a study stopped by SIGTERM exits 143" "[ $rc -eq 143 ]"
+check "no stopped run has a finished metrics.json" "python3 -c \"
+import glob, json, os
+for f in glob.glob('$WORK/t/runs/*/*/study-run.json'):
+    st = json.load(open(f))['status']
+    m = os.path.join(os.path.dirname(f), 'metrics.json')
+    assert st in ('finished', 'interrupted'), (f, st)
+    if st == 'interrupted': assert not os.path.exists(m) or json.load(open(m)).get('status') != 'finished', f
+\""
+"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/t" --jobs 2 > /dev/null 2>&1
+check "the study resumed after SIGTERM gives the same deterministic summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/t/summary.json' | md5sum)\" ]"
+
 # `study report` rebuilds the same summary.
 cp "$WORK/a/summary.json" "$WORK/a-summary.json"
 "$EVGRID" study report "$WORK/a" > /dev/null
