@@ -3,6 +3,7 @@
 set(EVGRID_TEST_PLUGIN_DIR "${CMAKE_BINARY_DIR}/test-plugins")
 evgrid_add_plugin(test_battery KIND device SOURCES plugins/test_battery.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
 evgrid_add_plugin(test_setpoint KIND controller SOURCES plugins/test_setpoint.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
+evgrid_add_plugin(test_fail KIND controller SOURCES plugins/test_fail.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
 # The worked controller of docs/plugins.md, built and run so that the guide's example works.
 evgrid_add_plugin(tracker KIND controller SOURCES ${PROJECT_SOURCE_DIR}/docs/examples/tracker.cpp OUTPUT_DIR ${EVGRID_TEST_PLUGIN_DIR})
 # A second battery plugin whose library is not named evgrid_<kind>_<name>.so: the host finds it

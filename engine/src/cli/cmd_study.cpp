@@ -4,6 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cctype>
+
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -74,7 +76,7 @@ void remove_summary(const fs::path& out) {
 int report(const study::Study& s, const fs::path& out) {
   std::string text;
   try {
-    text = study::write_summary(s, out);
+    text = study::write_summary(s, out, EVGRID_VERSION);
   } catch (const Error& e) {
     fail(e.what(), 1);
   }
@@ -115,7 +117,7 @@ void register_study_command(CLI::App& app) {
         fail("another evgrid study run works in " + o.string() + " (" + (o / "study.lock").string() +
                  " is locked): wait for it or stop it", 2);
       try {
-        study::prepare_output(s, o, runs.size());
+        study::prepare_output(s, o, runs.size(), EVGRID_VERSION);
       } catch (const Error& e) {
         fail(e.what(), 2);
       }
@@ -124,6 +126,7 @@ void register_study_command(CLI::App& app) {
       ro.jobs = *jobs;
       ro.exe = self_exe();
       ro.label = "study " + s.name;
+      ro.version = EVGRID_VERSION;
       const study::RunnerResult r = study::run_runs(s, runs, hashes, o, ro);
       if (r.stopped) {
         std::fprintf(stderr, "study %s: stopped; no summary written (run the same command to resume)\n", s.name.c_str());
@@ -159,11 +162,17 @@ void register_study_command(CLI::App& app) {
                      runs.size());
         return;
       }
+      // Tasks share the folder (each its own runs); a `study run` there excludes them.
+      const int lock = open((o / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (lock < 0 || flock(lock, LOCK_SH | LOCK_NB) != 0)
+        fail("an evgrid study run works in " + o.string() + " (" + (o / "study.lock").string() +
+                 " is locked): wait for it or stop it", 2);
       const auto hashes = hashes_of(s, runs, only, o);
       study::RunnerOptions ro;
       ro.jobs = *jobs;
       ro.exe = self_exe();
       ro.only = only;
+      ro.version = EVGRID_VERSION;
       ro.label = "study " + s.name + " task " + std::to_string(*index) + "/" + std::to_string(*tasks);
       const study::RunnerResult r = study::run_runs(s, runs, hashes, o, ro);
       if (r.stopped) throw CLI::RuntimeError(128 + r.signal);
@@ -190,25 +199,46 @@ void register_study_command(CLI::App& app) {
     auto time = std::make_shared<std::string>();
     auto submit = std::make_shared<bool>(false);
     auto wait = std::make_shared<bool>(false);
+    auto extra = std::make_shared<std::vector<std::string>>();
+    auto per_task = std::make_shared<int>(1);
     cmd->add_option("study", *file, "Study TOML file")->required();
     cmd->add_option("-o,--output", *out, "Study folder (on a file system every node sees)")->required();
     cmd->add_option("--tasks", *tasks, "Array tasks (default: one per run)")->check(CLI::Range(1, 100000));
     cmd->add_option("--partition", *partition, "Slurm partition (#SBATCH --partition)");
     cmd->add_option("--time", *time, "Time limit of a task (#SBATCH --time, e.g. 02:00:00)");
+    cmd->add_option("--jobs-per-task", *per_task, "Runs at once in a task (#SBATCH --cpus-per-task)")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_option("--sbatch", *extra, "A further #SBATCH option for both jobs, e.g. --sbatch=--mem=4G (repeatable)")
+        ->type_name("OPTION");
     cmd->add_flag("--submit", *submit, "Submit the array, and the report job that runs after it (sbatch)");
     cmd->add_flag("--wait", *wait, "With --submit: wait until the report job ended (sbatch --wait)");
     cmd->callback([=] {
+      // Values written into the job scripts: plain Slurm words only (no spaces, quotes, $ or `).
+      auto plain = [](const std::string& opt, const std::string& v) {
+        for (char c : v)
+          if (!(std::isalnum(static_cast<unsigned char>(c)) || std::string("-_=:.,/+%@").find(c) != std::string::npos))
+            fail(opt + " " + v + ": expected a Slurm value of letters, digits and - _ = : . , / + % @ (no spaces, quotes or $)", 2);
+      };
+      if (!partition->empty()) plain("--partition", *partition);
+      if (!time->empty()) plain("--time", *time);
+      for (const auto& e : *extra) {
+        plain("--sbatch", e);
+        if (e.rfind("--", 0) != 0) fail("--sbatch " + e + ": expected an sbatch option such as --mem=4G", 2);
+      }
       fs::path o = *out;
       const study::Study s = load_or_fail(*file, o);
       const auto runs = study::expand(s);
       hashes_of(s, runs, {}, o);  // every run checked before anything is submitted
       try {
-        study::prepare_output(s, o, runs.size());
+        study::prepare_output(s, o, runs.size(), EVGRID_VERSION);
       } catch (const Error& e) {
         fail(e.what(), 2);
       }
       remove_summary(o);
       const int k = *tasks > 0 ? std::min<int>(*tasks, static_cast<int>(runs.size())) : static_cast<int>(runs.size());
+      if (*tasks > static_cast<int>(runs.size()))
+        std::fprintf(stderr, "study %s: --tasks %d: the study has %zu runs, so %d tasks\n", s.name.c_str(), *tasks,
+                     runs.size(), k);
       const fs::path dir = o / "slurm";
       fs::create_directories(dir);
       const std::string exe = self_exe();
@@ -222,11 +252,12 @@ void register_study_command(CLI::App& app) {
         f << "#SBATCH --job-name=" << job << "\n";
         if (!partition->empty()) f << "#SBATCH --partition=" << *partition << "\n";
         if (!time->empty()) f << "#SBATCH --time=" << *time << "\n";
+        for (const auto& e : *extra) f << "#SBATCH " << e << "\n";
       };
       {
         std::ofstream f(dir / "study.sbatch");
         header(f, "evgrid-" + s.name);
-        f << "#SBATCH --array=0-" << (k - 1) << "\n#SBATCH --cpus-per-task=1\n#SBATCH --ntasks=1\n";
+        f << "#SBATCH --array=0-" << (k - 1) << "\n#SBATCH --cpus-per-task=" << *per_task << "\n#SBATCH --ntasks=1\n";
         f << "#SBATCH --output=" << (dir / "task-%a.out").string() << "\n";
         f << "# Task i runs the study's runs i, i+" << k << ", i+" << 2 * k
           << ", ... (resumable: a finished run is not run again).\n";

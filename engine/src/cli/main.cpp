@@ -35,7 +35,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message; a usage error exits 2 like every other bad input (CLI11's own
+    // codes, 100 and up, would say nothing to a script), --help and --version 0, a command's
+    // RuntimeError its own code.
+    const int rc = app.exit(e);
+    if (dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr || rc == 0) return rc;
+    return 2;
   }
   return 0;
 }

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -66,10 +67,11 @@ struct Child {
 
 }  // namespace
 
-std::vector<std::string> resolve_all(const Study& s, const std::vector<RunSpec>& runs, const fs::path& out) {
+std::vector<std::string> resolve_all(const Study& s, const std::vector<RunSpec>& runs, const fs::path& out,
+                                     bool check) {
   std::vector<std::string> h;
   h.reserve(runs.size());
-  for (const RunSpec& r : runs) h.push_back(scenario_hash(resolve(s, r, out)));
+  for (const RunSpec& r : runs) h.push_back(scenario_hash(resolve(s, r, out, check)));
   return h;
 }
 
@@ -89,7 +91,7 @@ std::string run_status(const fs::path& out, const RunSpec& r, const std::string&
   return "pending";
 }
 
-void prepare_output(const Study& s, const fs::path& out, std::size_t runs) {
+void prepare_output(const Study& s, const fs::path& out, std::size_t runs, const std::string& version) {
   fs::create_directories(out);
   const fs::path info = out / "study-info.json";
   if (fs::exists(info)) {
@@ -105,6 +107,7 @@ void prepare_output(const Study& s, const fs::path& out, std::size_t runs) {
   }
   write_atomic(out / "study.toml", s.text);
   json j = {{"name", s.name}, {"study_file", s.file.string()}, {"runs", runs}, {"study_hash", text_hash(s.text)}};
+  if (!version.empty()) j["evgrid_version"] = version;
   write_atomic(info, j.dump(2) + "\n");
 }
 
@@ -118,12 +121,14 @@ Study study_of_output(const fs::path& out) {
   } catch (const std::exception& e) {
     throw InputError(info, 0, std::string("not a study folder's record: ") + e.what());
   }
-  const fs::path file = j.value("study_file", "");
-  Study s = load_study(file);
-  if (text_hash(s.text) != j.value("study_hash", ""))
-    throw InputError(file, 0, "the study file changed since " + out.string() +
-                                  " was prepared (" + info.string() + "): run `evgrid study run` or `study slurm` again");
-  return s;
+  // The folder's own copy of the study file (what it was prepared with), read as if it were at
+  // the study file's place, so that its relative paths mean what they meant there.
+  const fs::path copy = out / "study.toml";
+  std::ifstream in(copy, std::ios::binary);
+  if (!in) throw InputError(copy, 0, "missing: the study folder's copy of its study file");
+  std::ostringstream b;
+  b << in.rdbuf();
+  return load_study_text(b.str(), j.value("study_file", copy.string()));
 }
 
 RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const std::vector<std::string>& hashes,
@@ -187,27 +192,33 @@ RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const st
     fs::remove_all(dir);  // nothing of an earlier attempt may pass for this run's result
     fs::create_directories(dir);
     const std::vector<std::string> args = run_arguments(s, r, out);
-    std::string cmd = "evgrid";
-    for (const auto& a : args) {
-      // POSIX shell quoting, so the recorded command can be pasted into a shell.
-      cmd += " '";
-      for (char ch : a) cmd += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-      cmd += "'";
-    }
+    // The command that reproduces the run, POSIX-shell quoted (it writes into the same run
+    // directory; relative paths in its --set values are relative to the study file's folder).
+    auto sh = [](const std::string& a) {
+      std::string q = "'";
+      for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+      return q + "'";
+    };
+    std::string cmd = "cd " + sh(s.file.parent_path().string()) + " && " + sh(o.exe);
+    for (const auto& a : args) cmd += " " + sh(a);
     json rec = {{"arm", s.arms[r.arm].name}, {"replicate", r.replicate}, {"seed", r.seed}, {"start", r.start},
                 {"hash", hashes[i]}, {"status", "running"}, {"command", cmd}};
+    if (!o.version.empty()) rec["evgrid_version"] = o.version;
     write_atomic(dir / "study-run.json", rec.dump(2) + "\n");
     const std::string log = (dir / "run.log").string();
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(o.exe.c_str()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) throw Error(std::string("fork: ") + std::strerror(errno));
     if (pid == 0) {
       // The child: its own process group (a terminal's Ctrl-C reaches the runner, which stops
       // the children itself), default signal handling, output to run.log.
       setpgid(0, 0);
+      prctl(PR_SET_PDEATHSIG, SIGTERM);  // a runner killed outright takes its runs with it
+      if (getppid() != parent) _exit(127);  // it died before the line above
       signal(SIGINT, SIG_DFL);
       signal(SIGTERM, SIG_DFL);
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -3,7 +3,7 @@
 //
 // Each run DIR/runs/<arm>/<replicate>/ gets, besides what `evgrid run` writes:
 //   run.log         the child's stdout and stderr;
-//   study-run.json  {"arm", "replicate", "seed", "start", "hash", "status", "exit_code" | "signal",
+//   study-run.json  {"arm", "replicate", "seed", "start", "hash", "evgrid_version", "status", "exit_code" | "signal",
 //                    "wall_s", "cpu_s", "max_rss_mb" (the child's peak resident memory), "error",
 //                    "command"} written by the runner when the child ended.
 // A run counts as finished when its metrics.json says "status": "finished" and its
@@ -22,20 +22,24 @@
 
 namespace evgrid::study {
 
-/// The resolved scenario hash of every run (same order as expand()), checked as `evgrid run`
-/// would: throws InputError (study file and arm named) before anything runs.
-std::vector<std::string> resolve_all(const Study& s, const std::vector<RunSpec>& runs, const std::filesystem::path& out);
+/// The resolved scenario hash of every run (same order as expand()); with `check`, every run is
+/// also set up as `evgrid validate` does (resolve()): throws InputError (study file and arm
+/// named) before anything runs.
+std::vector<std::string> resolve_all(const Study& s, const std::vector<RunSpec>& runs, const std::filesystem::path& out,
+                                     bool check = true);
 
 /// "finished" (metrics.json finished and scenario.toml of hash `hash`), else "failed" /
 /// "interrupted" (as study-run.json records it) or "pending" (never ended here).
 std::string run_status(const std::filesystem::path& out, const RunSpec& r, const std::string& hash);
 
 /// Writes DIR/study.toml (the study's text) and DIR/study-info.json (the study file's absolute
-/// path, name, number of runs) for `run-task` and `report`. Refuses (InputError) a folder that
-/// holds another study (another name).
-void prepare_output(const Study& s, const std::filesystem::path& out, std::size_t runs);
+/// path, name, number of runs, the evgrid version) for `run-task` and `report`. Refuses
+/// (InputError) a folder that holds another study (another name).
+void prepare_output(const Study& s, const std::filesystem::path& out, std::size_t runs, const std::string& version = "");
 
-/// The study a folder holds (from its study-info.json). Throws InputError.
+/// The study a folder holds: its copy DIR/study.toml, read as if it were at the study file's
+/// place (study-info.json), so the folder needs neither the study file nor its current version.
+/// Throws InputError.
 Study study_of_output(const std::filesystem::path& out);
 
 struct RunnerOptions {
@@ -44,6 +48,7 @@ struct RunnerOptions {
   /// Only these runs (indices into expand()); empty = all.
   std::vector<std::size_t> only;
   std::string label = "study";        ///< prefix of the progress lines
+  std::string version;                ///< recorded in study-run.json (evgrid_version)
 };
 
 struct RunnerResult {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "evgrid/engine/scenario.hpp"
+#include "evgrid/engine/simulation.hpp"
 #include "evgrid/errors.hpp"
 
 namespace fs = std::filesystem;
@@ -202,16 +203,19 @@ std::string scenario_hash(const std::string& resolved) {
 }
 
 Study load_study(const fs::path& file) {
+  const fs::path abs = fs::absolute(file).lexically_normal();
+  std::ifstream in(abs, std::ios::binary);
+  if (!in) throw InputError(abs, 0, "cannot open the study file");
+  std::ostringstream b;
+  b << in.rdbuf();
+  return load_study_text(b.str(), abs);
+}
+
+Study load_study_text(const std::string& text, const fs::path& file) {
   Study s;
   s.file = fs::absolute(file).lexically_normal();
   Reader r(s.file);
-  {
-    std::ifstream in(s.file, std::ios::binary);
-    if (!in) throw InputError(s.file, 0, "cannot open the study file");
-    std::ostringstream b;
-    b << in.rdbuf();
-    s.text = b.str();
-  }
+  s.text = text;
   toml::table root;
   try {
     root = toml::parse(s.text, s.file.string());
@@ -228,6 +232,7 @@ Study load_study(const fs::path& file) {
     r.fail(*root.get("base"), "study.base = \"" + base + "\": no such scenario file (" + s.base.string() +
                                   "; relative to the study file)");
   s.replicates = static_cast<int>(r.integer(root, "replicates", "study", 1, 100000));
+  int study_set_line = 0;
   s.seed = static_cast<std::uint64_t>(r.integer(root, "seed", "study", 0, INT64_MAX));
   if (const toml::node* n = root.get("set")) {
     if (!n->is_table()) r.fail(*n, "study.set is " + type_of(*n) + "; expected a table of KEY = VALUE");
@@ -235,6 +240,7 @@ Study load_study(const fs::path& file) {
     int line = 0;
     r.set_table(*n->as_table(), "study.set", s.set, &ctl, &line);
     if (!ctl.empty()) r.fail(line, "study.set: \"controller.plugin\" belongs in an arm's set (it is what arms compare)");
+    study_set_line = line_of(*n);
   }
   if (const toml::node* n = root.get("vary")) {
     if (!n->is_table()) r.fail(*n, "study.vary is " + type_of(*n) + "; expected a table");
@@ -267,6 +273,10 @@ Study load_study(const fs::path& file) {
       base_start(s, tod, off, line);
     }
   }
+  if (s.vary_start.enabled)
+    for (const std::string& kv : s.set)
+      if (kv.rfind("start=", 0) == 0)
+        r.fail(study_set_line, "study.set sets start, and [vary] start draws it: expected one of the two");
   const toml::node* arms = root.get("arm");
   if (arms == nullptr) r.fail(0, "study: no [[arm]]; expected at least one arm");
   if (!arms->is_array_of_tables()) r.fail(*arms, "study.arm is " + type_of(*arms) + "; expected [[arm]] tables");
@@ -284,7 +294,13 @@ Study load_study(const fs::path& file) {
     if (const toml::node* n = t.get("set")) {
       if (!n->is_table()) r.fail(*n, "arm '" + a.name + "': set is " + type_of(*n) + "; expected a table of KEY = VALUE");
       int line = 0;
+      a.set_line = line_of(*n);
       r.set_table(*n->as_table(), "arm '" + a.name + "' set", a.set, &a.controller, &line);
+      if (s.vary_start.enabled) {
+        for (const std::string& kv : a.set)
+          if (kv.rfind("start=", 0) == 0)
+            r.fail(*n, "arm '" + a.name + "' sets start, and [vary] start draws it: expected one of the two");
+      }
     }
     s.arms.push_back(std::move(a));
   }
@@ -343,16 +359,19 @@ std::vector<RunSpec> expand(const Study& s) {
   return out;
 }
 
-std::string resolve(const Study& s, const RunSpec& r, const fs::path& out) {
+std::string resolve(const Study& s, const RunSpec& r, const fs::path& out, bool check) {
   ScenarioOverrides o;
   o.controller = r.controller;
   o.set = r.set;
   o.seed = r.seed;
   o.output_dir = fs::absolute(out / r.dir);
   try {
-    return load_scenario(s.base, o).resolved_toml;
+    const Scenario sc = load_scenario(s.base, o);
+    if (check) Simulation sim(sc);  // as `evgrid validate`: traces cover the days, plugins accept
+    return sc.resolved_toml;
   } catch (const Error& e) {
-    throw InputError(s.file, s.arms[r.arm].line,
+    const Arm& a = s.arms[r.arm];
+    throw InputError(s.file, a.set_line > 0 ? a.set_line : a.line,
                      "arm '" + s.arms[r.arm].name + "', replicate " + std::to_string(r.replicate) + ": " + e.what());
   }
 }

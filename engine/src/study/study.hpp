@@ -38,7 +38,8 @@ struct Arm {
   std::string description;
   std::string controller;            ///< from set "controller.plugin" ("" = the base's)
   std::vector<std::string> set;      ///< KEY=VALUE (VALUE as TOML text), in key order
-  int line = 0;
+  int line = 0;                      ///< of its [[arm]] header
+  int set_line = 0;                  ///< of its `set` (0: none)
 };
 
 /// [vary] start: replicate r's start is a day drawn uniformly from [from, to] (both included;
@@ -65,6 +66,9 @@ struct Study {
 
 /// Parses and checks a study file (not the runs: expand() and resolve() do). Throws InputError.
 Study load_study(const std::filesystem::path& file);
+/// The same from the file's text; `file` names it in messages and relative paths are relative
+/// to its folder (a study folder's copy, DIR/study.toml, is read so).
+Study load_study_text(const std::string& text, const std::filesystem::path& file);
 
 /// The scenario seed of replicate r: a 63-bit mix of (seed, r) (splitmix64), the same for every arm.
 std::uint64_t replicate_seed(std::uint64_t seed, int replicate);
@@ -88,10 +92,13 @@ std::vector<RunSpec> expand(const Study& s);
 std::string replicate_name(int replicate);
 
 /// The base scenario of a run, with the run's overrides, parsed and validated as `evgrid run`
-/// would (the study folder `out` gives the run directory). Returns the resolved scenario text
-/// (what the run writes to its scenario.toml; scenario_hash() of it identifies the run). Throws InputError naming the study file, the arm
-/// and the replicate, with the scenario's message.
-std::string resolve(const Study& s, const RunSpec& r, const std::filesystem::path& out);
+/// would (the study folder `out` gives the run directory); with `check`, also set up as
+/// `evgrid validate` does (its traces loaded or generated and checked against the run's days,
+/// every plugin created), without running or writing anything. Returns the resolved scenario
+/// text (what the run writes to its scenario.toml; scenario_hash() of it identifies the run).
+/// Throws InputError naming the study file (the arm's `set` line), the arm and the replicate,
+/// with the scenario's message.
+std::string resolve(const Study& s, const RunSpec& r, const std::filesystem::path& out, bool check = true);
 
 /// The arguments of `evgrid run` for the run (after "run"): base, --controller, --set ...,
 /// --seed, -o, -q. Run with the study file's folder as the working directory.

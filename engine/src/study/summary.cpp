@@ -154,6 +154,8 @@ std::string axis_ticks(const Axis& a, double x0, double x1, double y0, double y1
   return o;
 }
 
+std::string label_of(const std::string& k);
+
 /// Box (quartiles, whiskers at min/max) and strip (every replicate) plot of one metric by arm,
 /// with the mean and its 95 % CI.
 std::string strip_plot(const std::string& key, const std::vector<std::string>& arms,
@@ -164,7 +166,7 @@ std::string strip_plot(const std::string& key, const std::vector<std::string>& a
   const Axis ax = make_axis(all);
   std::string o = "<svg class='strip' data-metric='" + esc(key) + "' xmlns='http://www.w3.org/2000/svg' width='" +
                   fmt(W) + "' height='" + fmt(H) + "'>";
-  o += "<text x='" + fmt(x0) + "' y='18' font-size='13' font-weight='bold'>" + esc(key) +
+  o += "<text x='" + fmt(x0) + "' y='18' font-size='13' font-weight='bold'>" + esc(label_of(key)) +
        (ax.log ? " (log scale)" : "") + "</text>";
   if (all.empty()) return o + "<text x='80' y='150'>no finished run</text></svg>";
   o += axis_ticks(ax, x0, x1, y0, y1);
@@ -243,14 +245,36 @@ std::string cdf_plot(const std::vector<std::string>& arms, const std::vector<std
       pts += fmt(X(v[i])) + "," + fmt(y0 + p * (y1 - y0)) + " ";
     }
     pts += fmt(X(v.back())) + "," + fmt(y1);
+    // Dashes as well as colours: arms that track alike still show as separate lines.
+    static const char* kDash[] = {"", "6,3", "2,2", "8,3,2,3"};
+    const std::string dash = kDash[a % 4];
     o += "<polyline class='cdf-line' data-arm='" + esc(arms[a]) + "' fill='none' stroke='" + kColors[a % 10] +
-         "' stroke-width='1.5' points='" + pts + "'/>";
+         "' stroke-width='1.5'" + (dash.empty() ? "" : " stroke-dasharray='" + dash + "'") + " points='" + pts + "'/>";
     const double ly = y1 + 16 * static_cast<double>(a) + 10;
     o += "<line x1='" + fmt(x1 + 10) + "' x2='" + fmt(x1 + 30) + "' y1='" + fmt(ly) + "' y2='" + fmt(ly) +
-         "' stroke='" + kColors[a % 10] + "' stroke-width='2'/><text x='" + fmt(x1 + 35) + "' y='" + fmt(ly + 4) +
+         "' stroke='" + kColors[a % 10] + "' stroke-width='2'" + (dash.empty() ? "" : " stroke-dasharray='" + dash + "'") +
+         "/><text x='" + fmt(x1 + 35) + "' y='" + fmt(ly + 4) +
          "' font-size='11'>" + esc(arms[a]) + "</text>";
   }
   return o + "</svg>";
+}
+
+/// What a headline metric is, for people (the key stays beside it).
+std::string label_of(const std::string& k) {
+  static const std::map<std::string, std::string> labels = {
+      {"controller.tracking.rmse_kw", "Tracking RMSE (5-min), kW"},
+      {"controller.tracking.aee_kwh", "Tracking absolute energy error, kWh"},
+      {"controller.tracking.mae_kw", "Tracking worst 5-min error (MAE), kW"},
+      {"controller.ev.unmet_kwh", "EV energy unmet at departure, kWh"},
+      {"controller.grid.voltage_violations", "Voltage violations, node-steps"},
+      {"controller.grid.current_violations", "Current violations, line-steps"},
+      {"controller.grid.v_min_pu", "Lowest voltage, pu"},
+      {"controller.bess.throughput_kwh", "BESS throughput, kWh"},
+      {"controller.energy.losses_kwh", "Grid losses, kWh"},
+      {"controller.actuation.clippings", "Setpoints clipped"},
+      {"timing.controller_median_ms", "Controller time per step (median), ms"}};
+  auto it = labels.find(k);
+  return it == labels.end() ? k : it->second;
 }
 
 /// The metrics a report shows as plots (those present).
@@ -285,9 +309,23 @@ std::string report_html(const Study& s, const json& sum, const std::vector<std::
   }
   h += "</table>";
   // Headline table: mean [95 % CI] per arm, and the paired difference against the baseline.
-  h += "<h2>Headline metrics</h2><p>Mean [95 % bootstrap CI] over the finished replicates";
-  if (!s.baseline.empty()) h += "; below it, the paired mean difference against " + esc(s.baseline) + " [95 % CI] and the Wilcoxon signed-rank p-value";
-  h += ".</p><table><tr><th>metric</th>";
+  int n_min = s.replicates;
+  for (const auto& a : arms) n_min = std::min(n_min, sum["arms"][a]["finished"].get<int>());
+  h += "<h2>Headline metrics</h2><p>Mean [95 % BCa bootstrap CI] (n finished replicates)";
+  if (!s.baseline.empty())
+    h += "; below it, &Delta;: the mean of the paired differences arm &minus; " + esc(s.baseline) +
+         " over the replicates both finished (negative: lower than " + esc(s.baseline) +
+         ") [95 % CI], and the two-sided Wilcoxon signed-rank p-value";
+  h += ". p-values are not corrected for multiple comparisons.</p>";
+  if (n_min < 10) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%.2g", 2.0 / std::pow(2.0, n_min));
+    h += "<p style='color:#b00'>Few replicates (n = " + std::to_string(n_min) +
+         " in the smallest arm): bootstrap intervals from fewer than about 10 values are too narrow, and the "
+         "smallest two-sided exact Wilcoxon p-value with n pairs is 2/2<sup>n</sup> = " + std::string(b) +
+         ". Use more replicates for a paper.</p>";
+  }
+  h += "<table><tr><th>metric</th>";
   for (const auto& a : arms) h += "<th>" + esc(a) + "</th>";
   h += "</tr>";
   for (const std::string& k : kHeadline) {
@@ -295,7 +333,7 @@ std::string report_html(const Study& s, const json& sum, const std::vector<std::
     bool any = false;
     for (const auto& a : arms) any = any || sum["arms"][a][timing ? "timing" : "metrics"].contains(k);
     if (!any) continue;
-    h += "<tr><td>" + esc(k) + "</td>";
+    h += "<tr><td>" + esc(label_of(k)) + "<br><small><code>" + esc(k) + "</code></small></td>";
     for (const auto& a : arms) {
       const json& m = sum["arms"][a][timing ? "timing" : "metrics"];
       if (!m.contains(k)) {
@@ -304,7 +342,8 @@ std::string report_html(const Study& s, const json& sum, const std::vector<std::
       }
       const json& x = m[k];
       auto g = [](const json& v) { return v.is_number() ? v.get<double>() : NAN; };
-      std::string cell = fmt(g(x["mean"])) + " [" + fmt(g(x["ci95"][0])) + ", " + fmt(g(x["ci95"][1])) + "]";
+      std::string cell = fmt(g(x["mean"])) + " [" + fmt(g(x["ci95"][0])) + ", " + fmt(g(x["ci95"][1])) + "] (" +
+                         std::to_string(x["n"].get<int>()) + ")";
       if (!timing && sum["paired"].contains(a) && sum["paired"][a].contains(k)) {
         const json& p = sum["paired"][a][k];
         cell += "<br><small>&Delta; " + fmt(g(p["mean_diff"])) + " [" + fmt(g(p["ci95"][0])) + ", " +
@@ -315,6 +354,7 @@ std::string report_html(const Study& s, const json& sum, const std::vector<std::
     h += "</tr>";
   }
   h += "</table>";
+  std::string constant;
   h += "<h2>Distributions by arm</h2><p>Box: quartiles, whiskers: min and max, dots: the replicates, black: the "
        "mean and its 95 % CI.</p><div class='plots'>";
   for (const std::string& k : kHeadline) {
@@ -331,9 +371,24 @@ std::string report_html(const Study& s, const json& sum, const std::vector<std::
       const json& m = sum["arms"][arms[a]][timing ? "timing" : "metrics"];
       stats[arms[a]] = m.contains(k) ? m[k] : json::object();
     }
-    if (any) h += strip_plot(k, arms, vals, stats);
+    if (!any) continue;
+    // A metric with one value in every run of every arm is said, not plotted.
+    bool flat = true;
+    double v0 = NAN;
+    for (const auto& v : vals)
+      for (double x : v) {
+        if (std::isnan(v0)) v0 = x;
+        flat = flat && x == v0;
+      }
+    if (flat) {
+      constant += (constant.empty() ? "" : "; ") + esc(label_of(k)) + " = " + fmt(v0);
+      continue;
+    }
+    h += strip_plot(k, arms, vals, stats);
   }
-  h += "</div><h2>5-minute tracking error</h2><div class='plots'>";
+  h += "</div>";
+  if (!constant.empty()) h += "<p>The same in every run of every arm (not plotted): " + constant + ".</p>";
+  h += "<h2>5-minute tracking error</h2><div class='plots'>";
   std::vector<std::vector<double>> errs;
   for (const auto& d : data) errs.push_back(d.abs_err);
   h += cdf_plot(arms, errs);
@@ -375,9 +430,9 @@ bool is_timing_metric(const std::string& key) {
   return ms && key.find(".solver.") != std::string::npos;
 }
 
-std::string write_summary(const Study& s, const fs::path& out) {
+std::string write_summary(const Study& s, const fs::path& out, const std::string& version) {
   const std::vector<RunSpec> runs = expand(s);
-  const std::vector<std::string> hashes = resolve_all(s, runs, out);
+  const std::vector<std::string> hashes = resolve_all(s, runs, out, false);
   std::vector<std::string> arms;
   for (const Arm& a : s.arms) arms.push_back(a.name);
   std::vector<ArmRuns> data(arms.size());
@@ -418,6 +473,7 @@ std::string write_summary(const Study& s, const fs::path& out) {
                   {"arms", arms},
                   {"runs", {{"total", runs.size()}, {"finished", n_fin}, {"failed", n_fail}, {"interrupted", n_int}, {"pending", n_pend}}},
                   {"complete", n_fin == runs.size()}};
+  if (!version.empty()) sum["study"]["evgrid_version"] = version;
   sum["arms"] = json::object();
   sum["paired"] = json::object();
   auto values = [&](const ArmRuns& d, const std::string& k) {
@@ -501,6 +557,33 @@ std::string write_summary(const Study& s, const fs::path& out) {
     }
   }
   write_atomic(out / "summary.csv", csv.str());
+
+  // runs.csv: one row per run (arm, replicate, seed, start, status, then every deterministic
+  // metric; empty where a run did not finish or does not report it), for one's own analysis.
+  {
+    std::set<std::string> keys;
+    for (const auto& d : data)
+      for (const auto& m : d.metrics)
+        for (const auto& [k, v] : m)
+          if (!is_timing_metric(k)) keys.insert(k);
+    std::ostringstream rc;
+    rc.precision(17);
+    rc << "arm,replicate,seed,start,status";
+    for (const auto& k : keys) rc << ',' << k;
+    rc << '\n';
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const RunSpec& r = runs[i];
+      const auto& m = data[r.arm].metrics[static_cast<std::size_t>(r.replicate)];
+      rc << arms[r.arm] << ',' << r.replicate << ',' << r.seed << ',' << r.start << ',' << run_status(out, r, hashes[i]);
+      for (const auto& k : keys) {
+        rc << ',';
+        auto it = m.find(k);
+        if (data[r.arm].ok[static_cast<std::size_t>(r.replicate)] && it != m.end() && std::isfinite(it->second)) rc << it->second;
+      }
+      rc << '\n';
+    }
+    write_atomic(out / "runs.csv", rc.str());
+  }
   write_atomic(out / "report.html", report_html(s, sum, arms, data));
   return text;
 }

@@ -29,9 +29,11 @@ namespace evgrid::study {
 /// True for a wall-clock metric key (kept apart from the deterministic ones).
 bool is_timing_metric(const std::string& key);
 
-/// Computes the statistics of the study's runs in `out` and writes summary.json, summary.csv
-/// and report.html there. Returns the summary.json text.
-std::string write_summary(const Study& s, const std::filesystem::path& out);
+/// Computes the statistics of the study's runs in `out` and writes summary.json, summary.csv,
+/// runs.csv (one row per run: arm, replicate, seed, start, status, every deterministic metric)
+/// and report.html there; `version` (the evgrid that wrote it) goes into summary.json's
+/// "study". Returns the summary.json text.
+std::string write_summary(const Study& s, const std::filesystem::path& out, const std::string& version = "");
 
 /// summary.json without its timing parts (what two runs of the same study must agree on).
 std::string deterministic_part(const std::string& summary_json);

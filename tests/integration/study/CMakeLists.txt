@@ -5,7 +5,8 @@
 add_test(NAME evgrid_study_local
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:evgrid_cli> ${CMAKE_CURRENT_BINARY_DIR}/local-work
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(evgrid_study_local PROPERTIES LABELS "integration;study" PROCESSORS 2 TIMEOUT 600)
+set_tests_properties(evgrid_study_local PROPERTIES LABELS "integration;study" PROCESSORS 2 TIMEOUT 600
+  ENVIRONMENT "EVGRID_TEST_PLUGIN_DIR=${EVGRID_TEST_PLUGIN_DIR}")
 
 add_test(NAME evgrid_study_report_browser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:evgrid_cli> ${CMAKE_CURRENT_BINARY_DIR}/report-work

@@ -116,16 +116,27 @@ cp "$WORK/a/summary.json" "$WORK/a-summary.json"
 "$EVGRID" study report "$WORK/a" > /dev/null
 check "study report rebuilds the summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/a-summary.json' | md5sum)\" ]"
 
-# A run that fails (the trace covers one day, the arm asks for two) is recorded; the others run.
-"$EVGRID" study run $HERE/failing-study.toml -o "$WORK/f" --jobs 2 > "$WORK/f.out" 2> "$WORK/f.err"
+# The check before any run (as `evgrid validate`): a run whose trace does not cover its days.
+"$EVGRID" study run $HERE/precheck-study.toml -o "$WORK/p" --jobs 2 > /dev/null 2> "$WORK/p.err"
+rc=$?
+check "a study with a run that cannot start is refused before any run" "[ $rc -eq 2 ] && [ ! -e '$WORK/p/runs' ]"
+check "the refusal names the arm's set line, the arm, the replicate and the reason" "grep -q \"precheck-study.toml:13: arm 'two_days', replicate 0: .*does not cover the run\" '$WORK/p.err' || { cat '$WORK/p.err'; false; }"
+
+# Runs that fail (an error) or crash (SIGABRT) at run time are recorded; the others run.
+EVGRID_PLUGIN_PATH="${EVGRID_TEST_PLUGIN_DIR:?the folder of the test plugins}" \
+  "$EVGRID" study run $HERE/failing-study.toml -o "$WORK/f" --jobs 2 > "$WORK/f.out" 2> "$WORK/f.err"
 rc=$?
 check "a study with failed runs exits 1" "[ $rc -eq 1 ]"
-check "the failed runs are recorded with their error" "grep -q 'does not cover the run' '$WORK/f/runs/two_days/000/study-run.json'"
-check "the failure is reported with the run's name" "grep -q 'FAILED two_days/001' '$WORK/f.err'"
-check "the other arm's runs finished" "python3 -c \"
+check "a failed run is recorded with its error" "grep -q 'test_fail: failing on purpose at control step 100' '$WORK/f/runs/fails/000/study-run.json'"
+check "a crashed run is recorded with its signal" "grep -q 'killed by signal 6' '$WORK/f/runs/crashes/001/study-run.json'"
+check "the failures are reported with the runs' names" "grep -q 'FAILED fails/001' '$WORK/f.err' && grep -q 'FAILED crashes/000' '$WORK/f.err'"
+check "the other arm's runs finished, the summary says incomplete" "python3 -c \"
 import json; j=json.load(open('$WORK/f/summary.json'))
-assert j['arms']['one_day']['finished'] == 2 and j['arms']['two_days']['failed'] == 2 and not j['study']['complete']
+a=j['arms']
+assert a['works']['finished'] == 2 and a['fails']['failed'] == 2 and a['crashes']['failed'] == 2, a
+assert not j['study']['complete'] and j['study']['runs']['failed'] == 4
 \""
+check "runs.csv lists every run with its status" "[ \$(grep -c ',failed,' '$WORK/f/runs.csv') -eq 4 ] && [ \$(grep -c ',finished,' '$WORK/f/runs.csv') -eq 2 ]"
 
 # A run that crashes (killed by SIGKILL from outside) is recorded; the study goes on.
 "$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/k" --jobs 1 > /dev/null 2> "$WORK/k.err" &
