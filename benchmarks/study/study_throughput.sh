@@ -28,10 +28,8 @@ for k in $(seq 1 "$REPS"); do
   total=0
   for rec in "$WORK"/j1-$k/runs/*/*/study-run.json; do
     cmd=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['command'])" "$rec")
-    cmd=${cmd/#evgrid /}
-    dir=$(dirname "$rec")
     t0=$(now)
-    (cd "$(dirname "$STUDY")" && eval "\"$EVGRID\" $cmd" > /dev/null 2>&1)
+    (eval "$cmd" > /dev/null 2>&1)   # cd <study folder> && <evgrid> run ...
     t1=$(now)
     total=$(( total + (t1 - t0) / 1000000 ))
   done

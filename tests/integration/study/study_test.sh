@@ -55,19 +55,24 @@ rm -f $HERE/.tiny-study-6.toml
 "$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/b" --jobs 1 > /dev/null 2>&1
 check "a --jobs 1 study gives the same deterministic summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/b/summary.json' | md5sum)\" ]" 
 
+# stop_study SIGNAL DIR N: starts tiny-study into DIR, sends SIGNAL once N runs finished; rc=exit code.
+stop_study() {
+  "$EVGRID" study run $HERE/tiny-study.toml -o "$2" --jobs 2 > /dev/null 2> "$2.err" &
+  local pid=$!
+  for _ in $(seq 1 200); do
+    [ "$(ls "$2"/runs/*/*/metrics.json 2>/dev/null | wc -l)" -ge "$3" ] && break
+    sleep 0.1
+  done
+  kill -"$1" $pid
+  wait $pid
+  rc=$?
+}
+
 # Interrupted (SIGINT after the first runs finished), then resumed.
-"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/c" --jobs 2 > /dev/null 2> "$WORK/c1.err" &
-pid=$!
-for _ in $(seq 1 200); do
-  [ "$(ls "$WORK"/c/runs/*/*/metrics.json 2>/dev/null | wc -l)" -ge 4 ] && break
-  sleep 0.1
-done
-kill -INT $pid
-wait $pid
-rc=$?
+stop_study INT "$WORK/c" 4
 check "an interrupted study exits 130" "[ $rc -eq 130 ]"
 check "an interrupted study writes no summary" "[ ! -e '$WORK/c/summary.json' ]"
-check "the interruption is reported" "grep -q 'run the same command again to resume' '$WORK/c1.err'"
+check "the interruption is reported" "grep -q 'run the same command again to resume' '$WORK/c.err'"
 "$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/c" --jobs 2 > /dev/null 2> "$WORK/c2.err"
 check "the resumed study skips the finished runs" "grep -Eq '15 runs, ([4-9]|1[0-4]) already finished' '$WORK/c2.err'"
 check "an interrupted and resumed study gives the same deterministic summary" "[ \"\$(det '$WORK/a/summary.json' | md5sum)\" = \"\$(det '$WORK/c/summary.json' | md5sum)\" ]"
@@ -90,15 +95,7 @@ assert len({d.date() for d in days}) > 1, days
 \""
 
 # SIGTERM (as a batch system sends) stops a study the same way.
-"$EVGRID" study run $HERE/tiny-study.toml -o "$WORK/t" --jobs 2 > /dev/null 2> "$WORK/t1.err" &
-pid=$!
-for _ in $(seq 1 200); do
-  [ "$(ls "$WORK"/t/runs/*/*/metrics.json 2>/dev/null | wc -l)" -ge 2 ] && break
-  sleep 0.1
-done
-kill -TERM $pid
-wait $pid
-rc=$?
+stop_study TERM "$WORK/t" 2
 check "a study stopped by SIGTERM exits 143" "[ $rc -eq 143 ]"
 check "no stopped run has a finished metrics.json" "python3 -c \"
 import glob, json, os
