@@ -33,6 +33,10 @@ check "the error names FILE:LINE" "grep -q '06_no_such_plugin.toml:13: controlle
 check "no run directory is made for a bad scenario" "[ ! -e '$WORK/bad' ]"
 "$EVGRID" validate scenarios/default.toml > /dev/null
 check "validate accepts the default scenario" "[ $? -eq 0 ]"
+: > "$WORK/a-file"
+"$EVGRID" run scenarios/default.toml -o "$WORK/a-file" > /dev/null 2> "$WORK/ofile.err"
+rc=$?
+check "-o naming a file exits 2 with a clean error (no abort)" "[ $rc -eq 2 ] && grep -q 'a-file: exists and is not a folder' '$WORK/ofile.err'"
 
 # Command-line overrides (docs/scenarios.md, "Overrides").
 "$EVGRID" validate scenarios/default.toml --seed 42 --set days=1 > "$WORK/val.txt"

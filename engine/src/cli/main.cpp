@@ -41,6 +41,14 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     if (dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr || rc == 0) return rc;
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "evgrid: out of memory" << std::endl;
+    return 1;
+  } catch (const std::exception& e) {
+    // Nothing may end evgrid with an uncaught exception (an abort): an error no command turned
+    // into its own message is an internal error.
+    std::cerr << "evgrid: internal error: " << e.what() << std::endl;
+    return 1;
   }
   return 0;
 }

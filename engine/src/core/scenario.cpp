@@ -8,6 +8,11 @@
 #include <sstream>
 
 #include <toml++/toml.h>
+#include <cctype>
+#include <unistd.h>
+#include <cerrno>
+#include <cstring>
+#include <sys/stat.h>
 
 #include "evgrid/calib/load_model.hpp"
 #include "evgrid/io/time.hpp"
@@ -721,6 +726,21 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
                 "actuation", "measurements", "counterfactual", "output"});
   std::string def_name = file.stem().string();
   sc.name = r.string(root, "name", "scenario", &def_name);
+  {
+    // A name, not a path: it names the run directory runs/<name>.
+    const bool ok = !sc.name.empty() && sc.name.size() <= 100 && sc.name != "." && sc.name != ".." &&
+                    std::all_of(sc.name.begin(), sc.name.end(), [](char c) {
+                      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                    });
+    if (!ok) {
+      const std::string shown = sc.name.size() > 60 ? sc.name.substr(0, 60) + "..." : sc.name;
+      const std::string msg = "name = \"" + shown + "\" (" + std::to_string(sc.name.size()) +
+                              " characters): expected 1 to 100 letters, digits, _ - . (it names the run directory "
+                              "runs/<name>; not a path)";
+      if (const toml::node* n = root.get("name")) r.fail(*n, msg);
+      r.fail(0, msg + "; the name comes from the file name: give the scenario a `name`");
+    }
+  }
   std::string empty;
   sc.description = r.string(root, "description", "scenario", &empty);
   resolved.insert_or_assign("name", sc.name);
@@ -1172,6 +1192,32 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   std::string def_dir = (fs::path("runs") / sc.name).string();
   sc.output.dir = r.string(*out, "dir", "output", &def_dir);
   if (!o.output_dir.empty()) sc.output.dir = o.output_dir;
+  {
+    // The run directory must be a directory that can be made here: checked now, so that a run
+    // does not end in a file-system error after its setup.
+    auto bad = [&](const std::string& msg) {
+      if (!o.output_dir.empty()) throw InputError("-o " + o.output_dir.string(), 0, msg);
+      if (const toml::node* n = out->get("dir")) r.fail(*n, "output.dir = \"" + sc.output.dir.string() + "\": " + msg);
+      r.fail(0, "the run directory " + sc.output.dir.string() + ": " + msg);
+    };
+    if (sc.output.dir.empty()) bad("expected a folder for the run directory, not an empty path");
+    std::error_code ec;
+    if (fs::exists(sc.output.dir, ec) && !fs::is_directory(sc.output.dir, ec))
+      bad("exists and is not a folder; expected a folder for the run directory");
+    fs::path p = fs::absolute(sc.output.dir, ec);
+    while (!p.empty() && !fs::exists(p, ec) && p != p.parent_path()) p = p.parent_path();
+    if (!fs::is_directory(p, ec))
+      bad(p.string() + " is not a folder: the run directory cannot be made below it");
+    // Writable? Tried, not guessed (root passes access(2) on file systems that refuse mkdir,
+    // e.g. /proc): a folder made and removed at once in the nearest existing parent.
+    const fs::path probe = p / (".evgrid-probe-" + std::to_string(getpid()));
+    if (mkdir(probe.c_str(), 0700) != 0)
+      bad("cannot be made: " + p.string() + " refuses a new folder (" + std::strerror(errno) +
+          "); expected a folder this user may write");
+    rmdir(probe.c_str());
+    for (const auto& part : sc.output.dir)
+      if (part.string().size() > 255) bad("a path component is longer than 255 characters");
+  }
   sc.output.timeseries = r.boolean(*out, "timeseries", "output", true);
   sc.output.record_every = static_cast<int>(r.integer(*out, "record_every", "output", &one, 1, 1000000));
   sc.output.lcm_log = r.boolean(*out, "lcm_log", "output", true);
