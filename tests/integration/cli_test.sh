@@ -36,6 +36,16 @@ check "validate accepts the default scenario" "[ $? -eq 0 ]"
 : > "$WORK/a-file"
 "$EVGRID" run scenarios/default.toml -o "$WORK/a-file" > /dev/null 2> "$WORK/ofile.err"
 rc=$?
+# Inputs that would exhaust toml++'s recursive parser are refused before parsing (no crash).
+python3 -c "
+open('$WORK/deep.toml', 'w').write('start = 2023-05-15T00:00:00+02:00\n' + '.'.join(['a'] * 50000) + ' = 1\n')
+open('$WORK/deep-key.txt', 'w').write('.'.join(['a'] * 50000) + '=1')"
+"$EVGRID" validate "$WORK/deep.toml" > /dev/null 2> "$WORK/deep.err"
+rc=$?
+check "a 50000-part dotted key is an error, not a crash" "[ $rc -eq 2 ] && grep -q 'deep.toml:2: a key of more than 64 dotted parts' '$WORK/deep.err'"
+"$EVGRID" validate scenarios/default.toml --set "$(cat "$WORK/deep-key.txt")" > /dev/null 2> "$WORK/deepset.err"
+rc=$?
+check "a 50000-part --set key is an error, not a crash" "[ $rc -eq 2 ] && grep -q 'a key of more than 64 dotted parts' '$WORK/deepset.err'"
 check "-o naming a file exits 2 with a clean error (no abort)" "[ $rc -eq 2 ] && grep -q 'a-file: exists and is not a folder' '$WORK/ofile.err'"
 
 # Command-line overrides (docs/scenarios.md, "Overrides").

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include <toml++/toml.h>
+
+#include "evgrid/io/toml_guard.hpp"
 #include <cctype>
 #include <unistd.h>
 #include <cerrno>
@@ -301,6 +303,7 @@ void apply_override(Reader& r, toml::table& root, const std::string& key_value, 
   if (const toml::node* old = t->get(parts.back()); old != nullptr && (old->is_table() || old->is_array_of_tables())) {
     bad(key + " is " + type_of(*old) + "; --set sets one value, e.g. " + key + ".KEY=VALUE");
   }
+  io::check_toml_bounds(key + "=" + value, source, 0);
   toml::table parsed;
   bool typed = true;
   try {
@@ -695,7 +698,9 @@ Scenario load_scenario(const fs::path& file_in, const ScenarioOverrides& o) {
   Reader r(file);
   toml::table root;
   try {
-    root = toml::parse_file(file.string());
+    const std::string text = io::read_toml_text(file);
+    io::check_toml_bounds(text, file);
+    root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     r.fail(static_cast<int>(e.source().begin.line),
            std::string("TOML syntax error: ") + std::string(e.description()));

@@ -7,6 +7,7 @@ add_library(evgrid_grid STATIC
   line_constants.cpp
   opendss.cpp
   toml_grid.cpp
+  toml_guard.cpp
   load_network.cpp
   sensitivities.cpp
   state_access.cpp

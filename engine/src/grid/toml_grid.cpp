@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "evgrid/errors.hpp"
+#include "evgrid/io/toml_guard.hpp"
 #include "evgrid/grid/load_network.hpp"
 #include "evgrid/grid/power_flow.hpp"
 
@@ -151,7 +152,9 @@ void for_each_table(const toml::table& root, const std::string& key, const fs::p
 Network load_toml_grid(const fs::path& file) {
   toml::table root;
   try {
-    root = toml::parse_file(file.string());
+    const std::string text = io::read_toml_text(file);
+    io::check_toml_bounds(text, file);
+    root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     throw InputError(file, static_cast<int>(e.source().begin.line), std::string(e.description()));
   }

@@ -11,6 +11,7 @@
 #include "evgrid/engine/scenario.hpp"
 #include "evgrid/engine/simulation.hpp"
 #include "evgrid/errors.hpp"
+#include "evgrid/io/toml_guard.hpp"
 
 namespace fs = std::filesystem;
 
@@ -217,6 +218,7 @@ Study load_study_text(const std::string& text, const fs::path& file) {
   Reader r(s.file);
   s.text = text;
   toml::table root;
+  io::check_toml_bounds(s.text, s.file);
   try {
     root = toml::parse(s.text, s.file.string());
   } catch (const toml::parse_error& e) {
