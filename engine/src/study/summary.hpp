@@ -9,7 +9,7 @@
 // so the deterministic part of summary.json is the same for any --jobs, order or machine.
 //
 // summary.json:
-//   {"study": {"name", "replicates", "seed", "baseline", "arms": [...], "runs": {"total",
+//   {"study": {"name", "replicates", "seed", "baseline", "arms": [...], "evgrid_version", "runs": {"total",
 //     "finished", "failed", "interrupted", "pending"}, "complete": bool},
 //    "arms": {ARM: {"finished": n, "failed": n, "interrupted": n, "pending": n,
 //                   "metrics": {KEY: {"n", "mean", "std", "median", "ci95": [lo, hi]}},
