@@ -69,6 +69,15 @@ std::vector<std::string> hashes_of(const study::Study& s, const std::vector<stud
   return h;
 }
 
+/// Takes DIR/study.lock (flock `mode`: LOCK_EX for `study run`, LOCK_SH for `run-task`), held
+/// until the process ends and not inherited by the runs; else fails naming `holder`.
+void lock_folder(const fs::path& out, int mode, const std::string& holder) {
+  const int lock = open((out / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock < 0 || flock(lock, mode | LOCK_NB) != 0)
+    fail(holder + " works in " + out.string() + " (" + (out / "study.lock").string() +
+             " is locked): wait for it or stop it", 2);
+}
+
 void remove_summary(const fs::path& out) {
   for (const char* f : {"summary.json", "summary.csv", "report.html"}) fs::remove(out / f);
 }
@@ -112,10 +121,7 @@ void register_study_command(CLI::App& app) {
       // no lock). Held until this process ends; not inherited by the runs.
       std::error_code ec;
       fs::create_directories(o, ec);
-      const int lock = open((o / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-      if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0)
-        fail("another evgrid study run works in " + o.string() + " (" + (o / "study.lock").string() +
-                 " is locked): wait for it or stop it", 2);
+      lock_folder(o, LOCK_EX, "another evgrid study run");
       try {
         study::prepare_output(s, o, runs.size(), EVGRID_VERSION);
       } catch (const Error& e) {
@@ -163,10 +169,7 @@ void register_study_command(CLI::App& app) {
         return;
       }
       // Tasks share the folder (each its own runs); a `study run` there excludes them.
-      const int lock = open((o / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-      if (lock < 0 || flock(lock, LOCK_SH | LOCK_NB) != 0)
-        fail("an evgrid study run works in " + o.string() + " (" + (o / "study.lock").string() +
-                 " is locked): wait for it or stop it", 2);
+      lock_folder(o, LOCK_SH, "an evgrid study run");
       const auto hashes = hashes_of(s, runs, only, o);
       study::RunnerOptions ro;
       ro.jobs = *jobs;
@@ -242,11 +245,7 @@ void register_study_command(CLI::App& app) {
       const fs::path dir = o / "slurm";
       fs::create_directories(dir);
       const std::string exe = self_exe();
-      auto quote = [](const std::string& x) {
-        std::string q = "'";
-        for (char c : x) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-        return q + "'";
-      };
+      const auto& quote = study::shell_quote;
       auto header = [&](std::ostream& f, const std::string& job) {
         f << "#!/bin/bash\n# Written by `evgrid study slurm` for study " << s.name << " (" << s.file.string() << ").\n";
         f << "#SBATCH --job-name=" << job << "\n";

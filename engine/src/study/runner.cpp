@@ -124,11 +124,8 @@ Study study_of_output(const fs::path& out) {
   // The folder's own copy of the study file (what it was prepared with), read as if it were at
   // the study file's place, so that its relative paths mean what they meant there.
   const fs::path copy = out / "study.toml";
-  std::ifstream in(copy, std::ios::binary);
-  if (!in) throw InputError(copy, 0, "missing: the study folder's copy of its study file");
-  std::ostringstream b;
-  b << in.rdbuf();
-  return load_study_text(b.str(), j.value("study_file", copy.string()));
+  if (!fs::is_regular_file(copy)) throw InputError(copy, 0, "missing: the study folder's copy of its study file");
+  return load_study_text(read_text(copy), j.value("study_file", copy.string()));
 }
 
 RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const std::vector<std::string>& hashes,
@@ -194,13 +191,8 @@ RunnerResult run_runs(const Study& s, const std::vector<RunSpec>& runs, const st
     const std::vector<std::string> args = run_arguments(s, r, out);
     // The command that reproduces the run, POSIX-shell quoted (it writes into the same run
     // directory; relative paths in its --set values are relative to the study file's folder).
-    auto sh = [](const std::string& a) {
-      std::string q = "'";
-      for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-      return q + "'";
-    };
-    std::string cmd = "cd " + sh(s.file.parent_path().string()) + " && " + sh(o.exe);
-    for (const auto& a : args) cmd += " " + sh(a);
+    std::string cmd = "cd " + shell_quote(s.file.parent_path().string()) + " && " + shell_quote(o.exe);
+    for (const auto& a : args) cmd += " " + shell_quote(a);
     json rec = {{"arm", s.arms[r.arm].name}, {"replicate", r.replicate}, {"seed", r.seed}, {"start", r.start},
                 {"hash", hashes[i]}, {"status", "running"}, {"command", cmd}};
     if (!o.version.empty()) rec["evgrid_version"] = o.version;

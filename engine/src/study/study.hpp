@@ -104,6 +104,10 @@ std::string resolve(const Study& s, const RunSpec& r, const std::filesystem::pat
 /// --seed, -o, -q. Run with the study file's folder as the working directory.
 std::vector<std::string> run_arguments(const Study& s, const RunSpec& r, const std::filesystem::path& out);
 
+/// `text` as one POSIX shell word ('...', with ' written as '\''): for recorded commands and
+/// job scripts.
+std::string shell_quote(const std::string& text);
+
 /// FNV-1a 64 of a text, as 16 hex digits.
 std::string text_hash(const std::string& text);
 

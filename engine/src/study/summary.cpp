@@ -441,10 +441,11 @@ std::string write_summary(const Study& s, const fs::path& out, const std::string
     d.ok.assign(static_cast<std::size_t>(s.replicates), false);
   }
   std::size_t n_fin = 0, n_fail = 0, n_int = 0, n_pend = 0;
+  std::vector<std::string> status(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunSpec& r = runs[i];
     ArmRuns& d = data[r.arm];
-    const std::string st = run_status(out, r, hashes[i]);
+    const std::string& st = status[i] = run_status(out, r, hashes[i]);
     if (st == "finished") {
       ++d.finished;
       ++n_fin;
@@ -574,7 +575,7 @@ std::string write_summary(const Study& s, const fs::path& out, const std::string
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const RunSpec& r = runs[i];
       const auto& m = data[r.arm].metrics[static_cast<std::size_t>(r.replicate)];
-      rc << arms[r.arm] << ',' << r.replicate << ',' << r.seed << ',' << r.start << ',' << run_status(out, r, hashes[i]);
+      rc << arms[r.arm] << ',' << r.replicate << ',' << r.seed << ',' << r.start << ',' << status[i];
       for (const auto& k : keys) {
         rc << ',';
         auto it = m.find(k);
@@ -635,11 +636,5 @@ std::string summary_table(const std::string& summary_json) {
   return o;
 }
 
-std::string deterministic_part(const std::string& summary_json) {
-  json j = json::parse(summary_json);
-  if (j.contains("arms"))
-    for (auto it = j["arms"].begin(); it != j["arms"].end(); ++it) it.value().erase("timing");
-  return j.dump(2);
-}
 
 }  // namespace evgrid::study

@@ -35,13 +35,6 @@ bool is_timing_metric(const std::string& key);
 /// "study". Returns the summary.json text.
 std::string write_summary(const Study& s, const std::filesystem::path& out, const std::string& version = "");
 
-/// summary.json without its timing parts (what two runs of the same study must agree on).
-std::string deterministic_part(const std::string& summary_json);
-
-}  // namespace evgrid::study
-
-namespace evgrid::study {
-
 /// A markdown table of the headline metrics (mean [95 % CI] per arm; with a baseline, the paired
 /// mean difference and p-value of the tracking RMSE) from a summary.json text, for the terminal.
 std::string summary_table(const std::string& summary_json);
